@@ -1,0 +1,27 @@
+//! # sphwave
+//!
+//! Weakly-compressible Smoothed Particle Hydrodynamics (WCSPH) for free-surface water waves,
+//! following the DualSPHysics formulation, as a compile-time-generic library: the dimension
+//! (`const D`), the scalar (`f32`/`f64`), the kernel and the physics options are type
+//! parameters, so one source tree serves 2D and 3D with no dynamic dispatch in the pair loop.
+//!
+//! Layers (each depends only on those above it):
+//! - [`real`], [`dim`], [`error`]: scalar trait, dimension, configuration errors;
+//! - [`kernel`]: smoothing kernels as zero-sized types and their per-step context;
+//! - [`neighbours`]: the cell-linked list;
+//! - [`lattice`]: particle lattices;
+//! - [`operators`]: the discrete SPH operators (interpolation, gradient, divergence, Laplacian).
+//!
+//! Formulas are those of `shared/REFERENCES.md`; each item names its source.
+#![warn(missing_docs)]
+
+pub mod dim;
+pub mod error;
+pub mod kernel;
+pub mod lattice;
+pub mod neighbours;
+pub mod operators;
+pub mod real;
+
+pub use error::ConfigError;
+pub use real::Real;

@@ -1,0 +1,283 @@
+//! Cell-linked list with a counting sort, optional periodic axes.
+//!
+//! Particles are binned into cells of edge `>= support radius`; a counting sort by cell gives
+//! the permutation [`CellList::order`] and the start of each cell's run, so a caller that
+//! reorders its particle arrays by `order` gets the neighbours of a cell contiguous in memory.
+//! A query visits the `3^D` cells around a point; on a periodic axis the neighbour cells wrap
+//! and the separation is shifted by the period (minimum image). Building reuses the list's
+//! buffers: once they have grown to the particle and cell counts, a rebuild does not allocate.
+
+use crate::dim::Vector;
+use crate::error::ConfigError;
+use crate::real::Real;
+
+/// The extent of the grid along one axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Axis<T> {
+    /// Bounded axis covering `[lo, hi]` (m); positions outside are clamped to the edge cells.
+    Bounded {
+        /// Lower bound (m).
+        lo: T,
+        /// Upper bound (m).
+        hi: T,
+    },
+    /// Periodic axis of period `hi - lo`; positions must lie in `[lo, hi)`.
+    Periodic {
+        /// Lower bound (m).
+        lo: T,
+        /// Upper bound (m), `lo + period`.
+        hi: T,
+    },
+}
+
+impl<T: Real> Axis<T> {
+    fn lo(&self) -> T {
+        match *self {
+            Axis::Bounded { lo, .. } | Axis::Periodic { lo, .. } => lo,
+        }
+    }
+    fn hi(&self) -> T {
+        match *self {
+            Axis::Bounded { hi, .. } | Axis::Periodic { hi, .. } => hi,
+        }
+    }
+    fn is_periodic(&self) -> bool {
+        matches!(self, Axis::Periodic { .. })
+    }
+}
+
+/// A cell-linked list over a box of `D` axes.
+#[derive(Debug, Clone)]
+pub struct CellList<T: Real, const D: usize> {
+    axes: [Axis<T>; D],
+    radius: T,
+    radius_sq: T,
+    cell_size: [T; D],
+    inv_cell: [T; D],
+    ncell: [usize; D],
+    period: [T; D],
+    cell_start: Vec<usize>,
+    cell_of: Vec<usize>,
+    order: Vec<usize>,
+}
+
+impl<T: Real, const D: usize> CellList<T, D> {
+    /// A grid over `axes` for searches within `radius` (m).
+    ///
+    /// Errors: radius not finite and positive; an axis with `hi <= lo`; a periodic axis shorter
+    /// than three search radii (its neighbour cells would repeat).
+    pub fn new(axes: [Axis<T>; D], radius: T) -> Result<Self, ConfigError> {
+        let rf = radius.to_f64_lossless();
+        if !(rf.is_finite() && rf > 0.0) {
+            return Err(ConfigError::out_of_range("radius", rf, "finite and > 0"));
+        }
+        let mut cell_size = [radius; D];
+        let mut inv_cell = [T::one() / radius; D];
+        let mut ncell = [1usize; D];
+        let mut period = [T::zero(); D];
+        for (k, ax) in axes.iter().enumerate() {
+            let len = (ax.hi() - ax.lo()).to_f64_lossless();
+            if !(len.is_finite() && len > 0.0) {
+                return Err(ConfigError::out_of_range(
+                    format!("axis[{k}] length"),
+                    len,
+                    "finite and > 0 (hi > lo)",
+                ));
+            }
+            let n = ((len / rf).floor() as usize).max(1);
+            if ax.is_periodic() {
+                if n < 3 {
+                    return Err(ConfigError::out_of_range(
+                        format!("axis[{k}] period"),
+                        len,
+                        format!(">= 3 search radii ({})", 3.0 * rf),
+                    ));
+                }
+                period[k] = ax.hi() - ax.lo();
+                cell_size[k] = period[k] / T::from_usize_lossy(n);
+            }
+            ncell[k] = n;
+            inv_cell[k] = T::one() / cell_size[k];
+        }
+        let total: usize = ncell.iter().product();
+        Ok(Self {
+            axes,
+            radius,
+            radius_sq: radius * radius,
+            cell_size,
+            inv_cell,
+            ncell,
+            period,
+            cell_start: vec![0; total + 1],
+            cell_of: Vec::new(),
+            order: Vec::new(),
+        })
+    }
+
+    /// A bounded grid around the bounding box of `positions`, padded by one radius.
+    pub fn around(positions: &[Vector<T, D>], radius: T) -> Result<Self, ConfigError> {
+        let mut lo = [T::zero(); D];
+        let mut hi = [T::zero(); D];
+        for k in 0..D {
+            let (mut a, mut b) = (T::max_value().unwrap_or(T::lit(1e30)), T::lit(-1e30));
+            for p in positions {
+                a = a.min(p[k]);
+                b = b.max(p[k]);
+            }
+            if positions.is_empty() {
+                a = T::zero();
+                b = T::zero();
+            }
+            lo[k] = a - radius;
+            hi[k] = b + radius;
+        }
+        let axes = std::array::from_fn(|k| Axis::Bounded {
+            lo: lo[k],
+            hi: hi[k],
+        });
+        let mut list = Self::new(axes, radius)?;
+        list.build(positions);
+        Ok(list)
+    }
+
+    /// The search radius (m).
+    pub fn radius(&self) -> T {
+        self.radius
+    }
+
+    /// Number of cells along each axis.
+    pub fn cells_per_axis(&self) -> [usize; D] {
+        self.ncell
+    }
+
+    /// The axes of the grid.
+    pub fn axes(&self) -> &[Axis<T>; D] {
+        &self.axes
+    }
+
+    /// The permutation from the last build: cell `c` holds `order[cell_start[c]..cell_start[c+1]]`.
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
+    #[inline(always)]
+    fn cell_coord(&self, x: &Vector<T, D>) -> [usize; D] {
+        let mut c = [0usize; D];
+        for k in 0..D {
+            let s = ((x[k] - self.axes[k].lo()) * self.inv_cell[k]).floor();
+            let s = s.to_f64_lossless();
+            let n = self.ncell[k] as isize;
+            let i = if s.is_finite() { s as isize } else { 0 };
+            c[k] = if self.axes[k].is_periodic() {
+                i.rem_euclid(n) as usize
+            } else {
+                i.clamp(0, n - 1) as usize
+            };
+        }
+        c
+    }
+
+    #[inline(always)]
+    fn linear(&self, c: &[usize; D]) -> usize {
+        let mut idx = 0;
+        for k in (0..D).rev() {
+            idx = idx * self.ncell[k] + c[k];
+        }
+        idx
+    }
+
+    /// Bins `positions` by cell with a counting sort (stable: ties keep index order).
+    pub fn build(&mut self, positions: &[Vector<T, D>]) {
+        let n = positions.len();
+        let total = self.cell_start.len() - 1;
+        self.cell_of.resize(n, 0);
+        self.order.resize(n, 0);
+        self.cell_start.iter_mut().for_each(|s| *s = 0);
+        for (i, p) in positions.iter().enumerate() {
+            let c = self.linear(&self.cell_coord(p));
+            self.cell_of[i] = c;
+            self.cell_start[c + 1] += 1;
+        }
+        for c in 0..total {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        // Scatter: `cell_start[c]` serves as the running cursor of cell c.
+        for i in 0..n {
+            let c = self.cell_of[i];
+            let slot = self.cell_start[c];
+            self.order[slot] = i;
+            self.cell_start[c] += 1;
+        }
+        // Undo the cursor advance: shift the starts back by one cell.
+        for c in (1..=total).rev() {
+            self.cell_start[c] = self.cell_start[c - 1];
+        }
+        self.cell_start[0] = 0;
+    }
+
+    /// Declares that the caller has permuted its arrays by [`CellList::order`]: the list now
+    /// refers to the reordered indices (order becomes the identity).
+    pub fn mark_reordered(&mut self) {
+        for (k, o) in self.order.iter_mut().enumerate() {
+            *o = k;
+        }
+    }
+
+    /// Calls `f(b, r_ab, r2)` for every particle `b` with `|x - x_b| < radius`, where
+    /// `r_ab = x - x_b` (minimum image on periodic axes) and `r2 = |r_ab|^2`.
+    ///
+    /// `positions` must be the slice the list was built from (or its reordering after
+    /// [`CellList::mark_reordered`]). The visiting order is fixed by the grid and the sort,
+    /// so sums accumulated in `f` do not depend on threads.
+    #[inline]
+    pub fn for_each_neighbour<F: FnMut(usize, Vector<T, D>, T)>(
+        &self,
+        positions: &[Vector<T, D>],
+        x: &Vector<T, D>,
+        mut f: F,
+    ) {
+        let c = self.cell_coord(x);
+        let mut count = 1usize;
+        for _ in 0..D {
+            count *= 3;
+        }
+        'offsets: for code in 0..count {
+            let mut rem = code;
+            let mut nc = [0usize; D];
+            let mut shift = Vector::<T, D>::zeros();
+            for k in 0..D {
+                let off = (rem % 3) as isize - 1;
+                rem /= 3;
+                let n = self.ncell[k] as isize;
+                let mut i = c[k] as isize + off;
+                if self.axes[k].is_periodic() {
+                    if i < 0 {
+                        i += n;
+                        shift[k] = self.period[k];
+                    } else if i >= n {
+                        i -= n;
+                        shift[k] = -self.period[k];
+                    }
+                } else if i < 0 || i >= n {
+                    continue 'offsets;
+                }
+                nc[k] = i as usize;
+            }
+            let lin = self.linear(&nc);
+            for &b in &self.order[self.cell_start[lin]..self.cell_start[lin + 1]] {
+                // A cell wrapped from below the origin holds particles near `hi`, whose
+                // image is one period down: r = x - (x_b - L) = x - x_b + L.
+                let r = x - positions[b] + shift;
+                let r2 = r.norm_squared();
+                if r2 < self.radius_sq {
+                    f(b, r, r2);
+                }
+            }
+        }
+    }
+
+    /// The cell size along each axis (m), at least the search radius.
+    pub fn cell_size(&self) -> [T; D] {
+        self.cell_size
+    }
+}
