@@ -22,6 +22,8 @@ pub mod lattice;
 pub mod neighbours;
 pub mod operators;
 pub mod real;
+pub mod spectral;
+pub mod wave;
 
 pub use error::ConfigError;
 pub use real::Real;

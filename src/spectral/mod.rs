@@ -1,0 +1,1 @@
+//! FFT analysis of uniformly sampled records.

@@ -1,0 +1,1 @@
+//! Linear and second-order wave theory, spectra, synthesis and paddle signals.
