@@ -15,6 +15,7 @@
 //! Formulas are those of `shared/REFERENCES.md`; each item names its source.
 #![warn(missing_docs)]
 
+pub mod convergence;
 pub mod dim;
 pub mod error;
 pub mod kernel;

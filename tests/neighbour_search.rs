@@ -1,0 +1,107 @@
+//! The cell-linked list against brute force: random clouds, bounded and periodic axes.
+
+use proptest::prelude::*;
+use sphwave::dim::Vector;
+use sphwave::neighbours::{Axis, CellList};
+
+fn brute<const D: usize>(
+    pts: &[Vector<f64, D>],
+    x: &Vector<f64, D>,
+    radius: f64,
+    period: Option<[f64; D]>,
+) -> Vec<usize> {
+    let mut v: Vec<usize> = (0..pts.len())
+        .filter(|&b| {
+            let mut r = x - pts[b];
+            if let Some(p) = period {
+                for k in 0..D {
+                    r[k] -= p[k] * (r[k] / p[k]).round();
+                }
+            }
+            r.norm_squared() < radius * radius
+        })
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+fn check<const D: usize>(
+    coords: Vec<f64>,
+    radius: f64,
+    periodic: bool,
+) -> Result<(), TestCaseError> {
+    let len = 1.0;
+    let pts: Vec<Vector<f64, D>> = coords
+        .chunks_exact(D)
+        .map(|c| Vector::<f64, D>::from_fn(|k, _| c[k] * len))
+        .collect();
+    let axes = std::array::from_fn(|_| {
+        if periodic {
+            Axis::Periodic { lo: 0.0, hi: len }
+        } else {
+            Axis::Bounded { lo: 0.0, hi: len }
+        }
+    });
+    let mut cl = CellList::<f64, D>::new(axes, radius).unwrap();
+    cl.build(&pts);
+    let period = periodic.then_some([len; D]);
+    for x in &pts {
+        let mut got = Vec::new();
+        cl.for_each_neighbour(&pts, x, |b, r, r2| {
+            // The separation handed out is the (minimum-image) r_ab and its square.
+            let mut want = x - pts[b];
+            if let Some(p) = period {
+                for k in 0..D {
+                    want[k] -= p[k] * (want[k] / p[k]).round();
+                }
+            }
+            assert!((r - want).norm() < 1e-12 && (r2 - want.norm_squared()).abs() < 1e-12);
+            got.push(b);
+        });
+        got.sort_unstable();
+        prop_assert_eq!(got, brute(&pts, x, radius, period));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn bounded_2d(c in prop::collection::vec(0.0f64..1.0, 2..600), r in 0.02f64..0.3) {
+        check::<2>(c, r, false)?;
+    }
+    #[test]
+    fn periodic_2d(c in prop::collection::vec(0.0f64..1.0, 2..600), r in 0.02f64..0.33) {
+        check::<2>(c, r, true)?;
+    }
+    #[test]
+    fn bounded_3d(c in prop::collection::vec(0.0f64..1.0, 3..900), r in 0.05f64..0.4) {
+        check::<3>(c, r, false)?;
+    }
+    #[test]
+    fn periodic_3d(c in prop::collection::vec(0.0f64..1.0, 3..900), r in 0.05f64..0.33) {
+        check::<3>(c, r, true)?;
+    }
+}
+
+#[test]
+fn periodic_axis_shorter_than_three_radii_is_an_error() {
+    let e = CellList::<f64, 2>::new([Axis::Periodic { lo: 0.0, hi: 1.0 }; 2], 0.4).unwrap_err();
+    assert!(e.to_string().contains("axis[0] period"), "{e}");
+    assert!(CellList::<f64, 2>::new([Axis::Bounded { lo: 0.0, hi: 1.0 }; 2], f64::NAN).is_err());
+    assert!(CellList::<f64, 2>::new([Axis::Bounded { lo: 1.0, hi: 0.0 }; 2], 0.1).is_err());
+}
+
+#[test]
+fn order_is_a_permutation_grouped_by_cell() {
+    let pts: Vec<Vector<f64, 2>> = (0..100)
+        .map(|i| {
+            Vector::<f64, 2>::new((i * 37 % 100) as f64 / 100.0, (i * 61 % 100) as f64 / 100.0)
+        })
+        .collect();
+    let mut cl = CellList::<f64, 2>::new([Axis::Bounded { lo: 0.0, hi: 1.0 }; 2], 0.1).unwrap();
+    cl.build(&pts);
+    let mut o = cl.order().to_vec();
+    o.sort_unstable();
+    assert_eq!(o, (0..100).collect::<Vec<_>>());
+}
