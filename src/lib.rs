@@ -10,7 +10,11 @@
 //! - [`kernel`]: smoothing kernels as zero-sized types and their per-step context;
 //! - [`neighbours`]: the cell-linked list;
 //! - [`lattice`]: particle lattices;
-//! - [`operators`]: the discrete SPH operators (interpolation, gradient, divergence, Laplacian).
+//! - [`operators`]: the discrete SPH operators (interpolation, gradient, divergence, Laplacian);
+//! - [`particles`], [`physics`], [`integrator`]: particle storage, equation of state,
+//!   viscosity and density diffusion options, time integrators;
+//! - [`scene`], [`solver`]: scene builders and the generic solver `Solver<D, K, V, I, F, T>`;
+//! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis.
 //!
 //! Formulas are those of `shared/REFERENCES.md`; each item names its source.
 #![warn(missing_docs)]
@@ -18,11 +22,16 @@
 pub mod convergence;
 pub mod dim;
 pub mod error;
+pub mod integrator;
 pub mod kernel;
 pub mod lattice;
 pub mod neighbours;
 pub mod operators;
+pub mod particles;
+pub mod physics;
 pub mod real;
+pub mod scene;
+pub mod solver;
 pub mod spectral;
 pub mod wave;
 

@@ -1,0 +1,68 @@
+//! Time integrators. The solver computes rates (accelerations, density rates) between stages;
+//! the integrator owns the stage updates and the order in which rates are requested.
+
+mod symplectic;
+mod verlet;
+
+pub use symplectic::Symplectic;
+pub use verlet::Verlet;
+
+use crate::dim::Vector;
+use crate::particles::ParticleKind;
+use crate::real::Real;
+use crate::solver::SimulationError;
+
+/// Mutable access to the state an integrator updates, and the rates of the last interaction.
+pub struct StepView<'a, T: Real, const D: usize> {
+    /// Positions (m).
+    pub pos: &'a mut [Vector<T, D>],
+    /// Velocities (m/s).
+    pub vel: &'a mut [Vector<T, D>],
+    /// Densities (kg/m^3).
+    pub rho: &'a mut [T],
+    /// Saved positions (integrator state).
+    pub pos_saved: &'a mut [Vector<T, D>],
+    /// Saved velocities (integrator state).
+    pub vel_saved: &'a mut [Vector<T, D>],
+    /// Saved densities (integrator state).
+    pub rho_saved: &'a mut [T],
+    /// Particle kinds.
+    pub kind: &'a [ParticleKind],
+    /// Interaction accelerations without gravity (m/s^2).
+    pub acc: &'a [Vector<T, D>],
+    /// Density rates (kg/m^3/s).
+    pub drho: &'a [T],
+    /// Gravity (m/s^2).
+    pub gravity: Vector<T, D>,
+    /// Reference density: boundary densities are clamped to at least this (kg/m^3).
+    pub rho0: T,
+}
+
+/// What the solver offers an integrator.
+pub trait Stepper<T: Real, const D: usize> {
+    /// Computes pressures, accelerations and density rates at the current state. With
+    /// `resort`, the neighbour grid is rebuilt and the particles re-sorted by cell first
+    /// (invalidating indices); without it the grid is rebuilt in place.
+    fn compute_rates(&mut self, resort: bool) -> Result<(), SimulationError>;
+    /// The variable time step (s) from the last rates, limited so the step does not pass
+    /// `t_limit` (s).
+    fn time_step(&self, t_limit: f64) -> f64;
+    /// The state and the last rates.
+    fn view(&mut self) -> StepView<'_, T, D>;
+    /// Moves prescribed (moving) boundary particles to time `t` (s), setting their velocity.
+    fn move_boundaries(&mut self, t: f64);
+    /// Current time (s).
+    fn time(&self) -> f64;
+}
+
+/// A time integrator: advances a [`Stepper`] by one step and returns the step taken (s).
+pub trait Integrator: Clone + Send + Sync + std::fmt::Debug + 'static {
+    /// Name used in reports.
+    const NAME: &'static str;
+    /// One step, not passing `t_limit` (s).
+    fn advance<T: Real, const D: usize, S: Stepper<T, D>>(
+        &mut self,
+        s: &mut S,
+        t_limit: f64,
+    ) -> Result<f64, SimulationError>;
+}

@@ -1,0 +1,96 @@
+//! Verlet scheme in the DualSPHysics form (`JSphCpu.cpp`, `ComputeVerlet`; seed eqs. 2.18-2.19),
+//! after Verlet (1967).
+
+use super::{Integrator, Stepper};
+use crate::error::ConfigError;
+use crate::particles::ParticleKind;
+use crate::real::Real;
+use crate::solver::SimulationError;
+use rayon::prelude::*;
+
+/// `v^(n+1) = v^(n-1) + 2 dt (a + g)`, `r^(n+1) = r^n + dt v^n + dt^2/2 (a + g)`,
+/// `rho^(n+1) = rho^(n-1) + 2 dt Drho`; every `euler_every`-th step (40 in DualSPHysics) the
+/// leapfrog is decoupled by an Euler step `v^(n+1) = v^n + dt (a + g)`,
+/// `rho^(n+1) = rho^n + dt Drho`. Boundary densities are clamped to `rho >= rho0`. One
+/// interaction per step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Verlet {
+    euler_every: u32,
+    count: u32,
+}
+
+impl Verlet {
+    /// An Euler step every `euler_every` steps (at least 1).
+    pub fn new(euler_every: u32) -> Result<Self, ConfigError> {
+        if euler_every == 0 {
+            return Err(ConfigError::out_of_range("verlet.euler_every", 0.0, ">= 1"));
+        }
+        Ok(Self {
+            euler_every,
+            count: 0,
+        })
+    }
+}
+
+impl Default for Verlet {
+    /// Euler step every 40 steps, as DualSPHysics.
+    fn default() -> Self {
+        Self {
+            euler_every: 40,
+            count: 0,
+        }
+    }
+}
+
+impl Integrator for Verlet {
+    const NAME: &'static str = "Verlet";
+
+    fn advance<T: Real, const D: usize, S: Stepper<T, D>>(
+        &mut self,
+        s: &mut S,
+        t_limit: f64,
+    ) -> Result<f64, SimulationError> {
+        s.compute_rates(true)?;
+        let dt = s.time_step(t_limit);
+        let t0 = s.time();
+        // The first step has no v^(n-1): it is an Euler step, as is every euler_every-th.
+        let euler = self.count % self.euler_every == 0;
+        self.count = self.count.wrapping_add(1);
+        let tdt = T::lit(dt);
+        let (lead, half_sq) = if euler {
+            (tdt, T::lit(0.5 * dt * dt))
+        } else {
+            (T::lit(2.0 * dt), T::lit(0.5 * dt * dt))
+        };
+        {
+            let v = s.view();
+            let (g, rho0) = (v.gravity, v.rho0);
+            v.pos
+                .par_iter_mut()
+                .zip(v.vel.par_iter_mut())
+                .zip(v.rho.par_iter_mut())
+                .zip(v.vel_saved.par_iter_mut())
+                .zip(v.rho_saved.par_iter_mut())
+                .zip(v.kind.par_iter())
+                .zip(v.acc.par_iter().zip(v.drho.par_iter()))
+                .for_each(|((((((x, u), r), um1), rm1), k), (a, dr))| {
+                    let (ubase, rbase) = if euler { (*u, *r) } else { (*um1, *rm1) };
+                    *um1 = *u;
+                    *rm1 = *r;
+                    match k {
+                        ParticleKind::Fluid => {
+                            let ag = a + g;
+                            *x += *u * tdt + ag * half_sq;
+                            *u = ubase + ag * lead;
+                            *r = rbase + *dr * lead;
+                        }
+                        ParticleKind::FixedBoundary | ParticleKind::MovingBoundary => {
+                            *r = (rbase + *dr * lead).max(rho0);
+                        }
+                    }
+                });
+        }
+        s.move_boundaries(t0 + dt);
+        Ok(dt)
+    }
+}

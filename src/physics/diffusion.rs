@@ -1,0 +1,95 @@
+//! Density diffusion options for the continuity equation.
+//!
+//! Both non-null terms are summed over **fluid neighbours only**, for fluid particles only
+//! (DualSPHysics's "full" mode): a boundary neighbour contributes neither to a fluid particle's
+//! diffusion term nor receives one; boundary particles get their density from the continuity
+//! equation alone. Notation `r_ab = x_a - x_b`, `grad W_ab = grad_a W`, so
+//! `r_ab . grad W_ab = r dW/dr < 0` and each term lowers rho_a where it exceeds its neighbours.
+
+use super::pair::{Pair, PairEnv};
+use crate::error::{ConfigError, require_in};
+use crate::real::Real;
+
+/// A density-diffusion term `D_a` added to `drho_a/dt` for fluid-fluid pairs.
+pub trait DensityDiffusion: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// Name used in reports.
+    const NAME: &'static str;
+    /// Contribution of fluid neighbour `b` to `D_a` (kg/m^3/s); `z_ab = z_a - z_b` (m) along the
+    /// vertical (last) axis.
+    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, z_ab: T, env: &PairEnv<T>) -> T;
+}
+
+/// No density diffusion: zero-sized, compiles to nothing.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NoDiffusion;
+
+impl DensityDiffusion for NoDiffusion {
+    const NAME: &'static str = "none";
+    #[inline(always)]
+    fn drho<T: Real, const D: usize>(&self, _p: &Pair<T, D>, _z: T, _env: &PairEnv<T>) -> T {
+        T::zero()
+    }
+}
+
+/// Molteni & Colagrossi (2009), Comput. Phys. Commun. 180:
+/// `D_a = 2 h delta c0 sum_b (rho_a/rho_b - 1) m_b (r_ab . grad W_ab) / (r_ab^2 + eta^2)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MolteniColagrossi {
+    delta: f64,
+}
+
+/// Fourtakas et al. (2019), Comput. Fluids 190, with the hydrostatic correction:
+/// `D_a = -2 h delta c0 sum_b [(rho_b - rho_a) - rho_ab^H] (r_ab . grad W_ab)/(r_ab^2 + eta^2) m_b/rho_b`,
+/// `rho_ab^H = rho0 [(1 + rho0 g z_ab / B)^(1/gamma) - 1]`, `z_ab = z_a - z_b`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fourtakas {
+    delta: f64,
+}
+
+macro_rules! delta_ctor {
+    ($t:ident) => {
+        impl $t {
+            /// With coefficient `delta` in `[0, 1]` (0.1 by default).
+            pub fn new(delta: f64) -> Result<Self, ConfigError> {
+                require_in("diffusion.delta", delta, 0.0, 1.0)?;
+                Ok(Self { delta })
+            }
+            /// The coefficient delta.
+            pub fn delta(&self) -> f64 {
+                self.delta
+            }
+        }
+        impl Default for $t {
+            /// `delta = 0.1`.
+            fn default() -> Self {
+                Self { delta: 0.1 }
+            }
+        }
+    };
+}
+delta_ctor!(MolteniColagrossi);
+delta_ctor!(Fourtakas);
+
+impl DensityDiffusion for MolteniColagrossi {
+    const NAME: &'static str = "Molteni-Colagrossi";
+    #[inline(always)]
+    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, _z: T, env: &PairEnv<T>) -> T {
+        let rdw = p.r2 * p.fac;
+        T::lit(2.0 * self.delta) * env.h * env.c0 * (p.rho_a / p.rho_b - T::one()) * p.m_b * rdw
+            / (p.r2 + env.eta2)
+    }
+}
+
+impl DensityDiffusion for Fourtakas {
+    const NAME: &'static str = "Fourtakas";
+    #[inline(always)]
+    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, z_ab: T, env: &PairEnv<T>) -> T {
+        let rdw = p.r2 * p.fac;
+        let x = T::one() + env.rho0 * env.g * z_ab / env.b;
+        let rho_h = env.rho0 * (x.powf(env.inv_gamma) - T::one());
+        -T::lit(2.0 * self.delta) * env.h * env.c0 * ((p.rho_b - p.rho_a) - rho_h) * rdw
+            / (p.r2 + env.eta2)
+            * p.m_b
+            / p.rho_b
+    }
+}

@@ -1,0 +1,16 @@
+//! Physics terms: equation of state, viscosity, density diffusion.
+//!
+//! Viscosity and density diffusion are type parameters of the solver; each option is a small
+//! `Copy` struct whose per-pair function is inlined into the pair loop. The null options
+//! [`NoViscosity`] and [`NoDiffusion`] are zero-sized and compile to nothing: a scene pays only
+//! for the physics it needs.
+
+mod diffusion;
+mod eos;
+mod pair;
+mod viscosity;
+
+pub use diffusion::{DensityDiffusion, Fourtakas, MolteniColagrossi, NoDiffusion};
+pub use eos::Tait;
+pub use pair::{Pair, PairEnv};
+pub use viscosity::{Artificial, Laminar, NoViscosity, Viscosity};

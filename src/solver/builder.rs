@@ -1,0 +1,249 @@
+//! Building a [`Solver`]: parameters, validation, buffers.
+
+use super::{Motion, RunStats, Solver};
+use crate::dim::Vector;
+use crate::error::{ConfigError, require_in, require_positive};
+use crate::integrator::Integrator;
+use crate::kernel::{Kernel, KernelContext};
+use crate::neighbours::{Axis, CellList};
+use crate::particles::{Particles, PermuteScratch};
+use crate::physics::{DensityDiffusion, PairEnv, Tait, Viscosity};
+use crate::real::Real;
+
+/// Builder of a [`Solver`]. Required: the particles, the smoothing length, the equation of
+/// state and the domain; everything else has the DualSPHysics default.
+///
+/// ```
+/// use sphwave::physics::Tait;
+/// use sphwave::scene::Tank;
+/// use sphwave::solver::presets::DualSphysics2d;
+/// use sphwave::solver::SolverBuilder;
+///
+/// let dp = 0.02;
+/// let eos = Tait::from_coefsound(20.0, 9.81, 0.1, 1000.0, 7.0).unwrap();
+/// let h = 1.0 * 2f64.sqrt() * dp; // coefh = 1.0, DualSPHysics convention
+/// let scene = Tank::<2>::new([0.4, 0.2], [0.2, 0.1], dp, 2.0 * h).unwrap();
+/// let (particles, domain) = scene.build::<f64>(&eos, 9.81).unwrap();
+/// let mut solver: DualSphysics2d = SolverBuilder::new(particles, h, eos, domain)
+///     .gravity([0.0, -9.81])
+///     .build()
+///     .unwrap();
+/// solver.step().unwrap();
+/// assert!(solver.time() > 0.0);
+/// ```
+pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
+    particles: Particles<T, D>,
+    h: f64,
+    eos: Tait,
+    domain: [Axis<f64>; D],
+    gravity: [f64; D],
+    visc: V,
+    diff: F,
+    integrator: I,
+    cfl: f64,
+    dt_min: f64,
+    density_band: (f64, f64),
+    motions: Vec<Box<dyn Motion<D>>>,
+    _k: std::marker::PhantomData<K>,
+}
+
+impl<
+    const D: usize,
+    K: Kernel,
+    V: Viscosity + Default,
+    I: Integrator + Default,
+    F: DensityDiffusion + Default,
+    T: Real,
+> SolverBuilder<D, K, V, I, F, T>
+{
+    /// Starts a builder from the particles, smoothing length `h` (m), equation of state and the
+    /// domain (bounded or periodic axes, m).
+    pub fn new(particles: Particles<T, D>, h: f64, eos: Tait, domain: [Axis<f64>; D]) -> Self {
+        Self {
+            particles,
+            h,
+            eos,
+            domain,
+            gravity: [0.0; D],
+            visc: V::default(),
+            diff: F::default(),
+            integrator: I::default(),
+            cfl: 0.2,
+            dt_min: 0.0,
+            density_band: (700.0, 1300.0),
+            motions: Vec::new(),
+            _k: std::marker::PhantomData,
+        }
+    }
+}
+
+impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
+    SolverBuilder<D, K, V, I, F, T>
+{
+    /// Gravity vector (m/s^2); the last axis is vertical.
+    pub fn gravity(mut self, g: [f64; D]) -> Self {
+        self.gravity = g;
+        self
+    }
+    /// The viscosity option.
+    pub fn viscosity(mut self, v: V) -> Self {
+        self.visc = v;
+        self
+    }
+    /// The density-diffusion option.
+    pub fn diffusion(mut self, f: F) -> Self {
+        self.diff = f;
+        self
+    }
+    /// The integrator.
+    pub fn integrator(mut self, i: I) -> Self {
+        self.integrator = i;
+        self
+    }
+    /// CFL number in (0, 1] (0.2 by default, seed Table 4.2).
+    pub fn cfl(mut self, cfl: f64) -> Self {
+        self.cfl = cfl;
+        self
+    }
+    /// A minimum time step (s): a smaller one stops the run (0 by default: no check).
+    pub fn dt_min(mut self, dt_min: f64) -> Self {
+        self.dt_min = dt_min;
+        self
+    }
+    /// The admissible density band (kg/m^3), 700-1300 by default (DualSPHysics).
+    pub fn density_band(mut self, lo: f64, hi: f64) -> Self {
+        self.density_band = (lo, hi);
+        self
+    }
+    /// Registers a motion; particles whose `motion` field holds its index (0, 1, ...) follow it.
+    pub fn motion(mut self, m: Box<dyn Motion<D>>) -> Self {
+        self.motions.push(m);
+        self
+    }
+
+    /// Validates and builds the solver.
+    pub fn build(self) -> Result<Solver<D, K, V, I, F, T>, ConfigError> {
+        require_positive("h", self.h)?;
+        let kernel = KernelContext::<T, K, D>::new(T::lit(self.h))?;
+        if !(self.cfl.is_finite() && self.cfl > 0.0 && self.cfl <= 1.0) {
+            return Err(ConfigError::out_of_range("cfl", self.cfl, "in (0, 1]"));
+        }
+        require_in("dt_min", self.dt_min, 0.0, f64::MAX)?;
+        let (lo, hi) = self.density_band;
+        let rho0 = self.eos.rho0();
+        if !(lo.is_finite() && hi.is_finite() && lo < rho0 && hi > rho0 && lo > 0.0) {
+            return Err(ConfigError::Invalid {
+                field: "density_band".into(),
+                reason: format!("({lo}, {hi}) must be finite with 0 < lo < rho0 = {rho0} < hi"),
+            });
+        }
+        for (k, g) in self.gravity.iter().enumerate() {
+            if !g.is_finite() {
+                return Err(ConfigError::out_of_range(
+                    format!("gravity[{k}]"),
+                    *g,
+                    "finite",
+                ));
+            }
+        }
+        let n = self.particles.len();
+        if n == 0 {
+            return Err(ConfigError::Invalid {
+                field: "particles".into(),
+                reason: "no particles".into(),
+            });
+        }
+        let p = &self.particles;
+        for i in 0..n {
+            let m = p.mass[i].to_f64_lossless();
+            if !(m.is_finite() && m > 0.0) {
+                return Err(ConfigError::out_of_range(
+                    format!("particles.mass[{i}]"),
+                    m,
+                    "finite and > 0",
+                ));
+            }
+            let r = p.rho[i].to_f64_lossless();
+            if !(r >= lo && r <= hi) {
+                return Err(ConfigError::out_of_range(
+                    format!("particles.rho[{i}]"),
+                    r,
+                    format!("in the density band [{lo}, {hi}]"),
+                ));
+            }
+            for k in 0..D {
+                let x = p.pos[i][k].to_f64_lossless();
+                let (a, b) = match self.domain[k] {
+                    Axis::Bounded { lo, hi } | Axis::Periodic { lo, hi } => (lo, hi),
+                };
+                if !(x >= a && x <= b) {
+                    return Err(ConfigError::out_of_range(
+                        format!("particles.pos[{i}][{k}]"),
+                        x,
+                        format!("inside the domain [{a}, {b}]"),
+                    ));
+                }
+            }
+            let mi = p.motion[i];
+            if p.kind[i] == crate::particles::ParticleKind::MovingBoundary
+                && mi as usize >= self.motions.len()
+            {
+                return Err(ConfigError::Invalid {
+                    field: format!("particles.motion[{i}]"),
+                    reason: format!(
+                        "moving boundary particle refers to motion {mi}, but {} are registered",
+                        self.motions.len()
+                    ),
+                });
+            }
+        }
+        let domain: [Axis<T>; D] = std::array::from_fn(|k| match self.domain[k] {
+            Axis::Bounded { lo, hi } => Axis::Bounded {
+                lo: T::lit(lo),
+                hi: T::lit(hi),
+            },
+            Axis::Periodic { lo, hi } => Axis::Periodic {
+                lo: T::lit(lo),
+                hi: T::lit(hi),
+            },
+        });
+        let cells = CellList::new(domain, kernel.support_radius())?;
+        let env = PairEnv {
+            h: T::lit(self.h),
+            eta2: T::lit(0.01 * self.h * self.h),
+            c0: T::lit(self.eos.c0()),
+            rho0: T::lit(rho0),
+            b: T::lit(self.eos.b()),
+            gamma: T::lit(self.eos.gamma()),
+            inv_gamma: T::lit(1.0 / self.eos.gamma()),
+            g: T::lit(self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()),
+        };
+        let mut particles = self.particles;
+        for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
+            *pr = self.eos.pressure(r);
+        }
+        Ok(Solver {
+            kernel,
+            visc: self.visc,
+            diff: self.diff,
+            integrator: self.integrator,
+            eos: self.eos,
+            env,
+            gravity: Vector::<T, D>::from_fn(|k, _| T::lit(self.gravity[k])),
+            cells,
+            domain,
+            scratch: PermuteScratch::default(),
+            acc: vec![Vector::<T, D>::zeros(); n],
+            drho: vec![T::zero(); n],
+            visc_dt: vec![T::zero(); n],
+            pairs: vec![0; n],
+            motions: self.motions,
+            cfl: self.cfl,
+            dt_min: self.dt_min,
+            density_band: (T::lit(lo), T::lit(hi)),
+            time: 0.0,
+            stats: RunStats::default(),
+            particles,
+        })
+    }
+}

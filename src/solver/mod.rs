@@ -1,0 +1,376 @@
+//! The generic WCSPH solver.
+//!
+//! `Solver<D, K, V, I, F, T>`: dimension `D`, kernel `K`, viscosity `V`, integrator `I`,
+//! density diffusion `F`, scalar `T`. Every choice is resolved at compile time; the pair loop
+//! ([`interaction`]) is one fused, monomorphised function. Build one with [`SolverBuilder`];
+//! [`presets`] names the common combinations.
+//!
+//! Conventions: the last axis is vertical (y in 2D, z in 3D); gravity is a vector.
+//!
+//! Blow-up policy: after every step each particle is checked (position and velocity finite,
+//! density finite and inside the band, 700-1300 kg/m^3 by default as DualSPHysics's
+//! `RhopOutMin/Max`, fluid inside a bounded domain). Unlike DualSPHysics, which excludes such
+//! particles and goes on, the run **stops** with [`SimulationError::BlowUp`] naming the step,
+//! the time, the particle's original index and the quantity: a wave tank that silently loses
+//! particles gives wrong answers, and a run that stops says so.
+
+mod builder;
+mod error;
+mod interaction;
+mod motion;
+pub mod presets;
+mod stats;
+
+pub use builder::SolverBuilder;
+pub use error::{BlowUpQuantity, SimulationError};
+pub use motion::{Motion, Translation};
+pub use stats::RunStats;
+
+use crate::dim::Vector;
+use crate::integrator::Symplectic;
+use crate::integrator::{Integrator, StepView, Stepper};
+use crate::kernel::{Kernel, KernelContext, WendlandC2};
+use crate::neighbours::{Axis, CellList};
+use crate::particles::{ParticleKind, Particles, PermuteScratch};
+use crate::physics::{Artificial, DensityDiffusion, Fourtakas, PairEnv, Tait, Viscosity};
+use crate::real::Real;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// A WCSPH simulation: particles, neighbour grid, physics options, time.
+pub struct Solver<
+    const D: usize,
+    K: Kernel = WendlandC2,
+    V: Viscosity = Artificial,
+    I: Integrator = Symplectic,
+    F: DensityDiffusion = Fourtakas,
+    T: Real = f64,
+> {
+    particles: Particles<T, D>,
+    kernel: KernelContext<T, K, D>,
+    visc: V,
+    diff: F,
+    integrator: I,
+    eos: Tait,
+    env: PairEnv<T>,
+    gravity: Vector<T, D>,
+    cells: CellList<T, D>,
+    domain: [Axis<T>; D],
+    scratch: PermuteScratch<T, D>,
+    acc: Vec<Vector<T, D>>,
+    drho: Vec<T>,
+    visc_dt: Vec<T>,
+    pairs: Vec<u32>,
+    motions: Vec<Box<dyn Motion<D>>>,
+    cfl: f64,
+    dt_min: f64,
+    density_band: (T, T),
+    time: f64,
+    stats: RunStats,
+}
+
+impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
+    Solver<D, K, V, I, F, T>
+{
+    /// Advances one time step; returns the step taken (s).
+    pub fn step(&mut self) -> Result<f64, SimulationError> {
+        self.step_until(f64::INFINITY)
+    }
+
+    fn step_until(&mut self, t_limit: f64) -> Result<f64, SimulationError> {
+        let start = Instant::now();
+        let t_before = self.time;
+        let mut integ = self.integrator.clone();
+        let dt = integ.advance(self, t_limit);
+        self.integrator = integ;
+        let dt = dt?;
+        let shortened = t_limit - t_before <= dt * (1.0 + 1e-9);
+        if dt < self.dt_min && !shortened {
+            return Err(SimulationError::TimeStepTooSmall {
+                step: self.stats.steps + 1,
+                time: self.time,
+                dt,
+                dt_min: self.dt_min,
+            });
+        }
+        self.wrap_periodic();
+        self.time += dt;
+        self.stats.steps += 1;
+        self.stats.particle_steps += self.particles.len() as u64;
+        self.stats.dt_min = if self.stats.steps == 1 {
+            dt
+        } else {
+            self.stats.dt_min.min(dt)
+        };
+        self.stats.dt_max = self.stats.dt_max.max(dt);
+        self.stats.wall_s += start.elapsed().as_secs_f64();
+        self.check()?;
+        Ok(dt)
+    }
+
+    /// Runs until time `t_end` (s), calling `observer` at t = now and then every
+    /// `output_interval` (s): steps are shortened to land exactly on the output times, so the
+    /// observer sees the state at those times whatever the variable time step.
+    pub fn run_until<O: FnMut(&Self)>(
+        &mut self,
+        t_end: f64,
+        output_interval: f64,
+        mut observer: O,
+    ) -> Result<(), SimulationError> {
+        crate::error::require_positive("output_interval", output_interval)?;
+        if !t_end.is_finite() {
+            return Err(crate::error::ConfigError::out_of_range("t_end", t_end, "finite").into());
+        }
+        observer(self);
+        let t0 = self.time;
+        let mut k = 1u64;
+        let tol = 1e-12 * output_interval.max(t_end.abs());
+        while self.time < t_end - tol {
+            let t_next = (t0 + k as f64 * output_interval).min(t_end);
+            while self.time < t_next - tol {
+                self.step_until(t_next)?;
+            }
+            // Land exactly on the output time (remove round-off of the sum of steps).
+            self.time = t_next;
+            observer(self);
+            k += 1;
+        }
+        Ok(())
+    }
+
+    /// The particles (in the current sort order; `id` gives the original index).
+    pub fn particles(&self) -> &Particles<T, D> {
+        &self.particles
+    }
+
+    /// Mutable access to the particles, e.g. to set initial velocities. Changing their number
+    /// is not allowed (rate buffers are sized at build).
+    pub fn particles_mut(&mut self) -> &mut Particles<T, D> {
+        &mut self.particles
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Run statistics.
+    pub fn stats(&self) -> &RunStats {
+        &self.stats
+    }
+
+    /// The kernel context (smoothing length, support).
+    pub fn kernel(&self) -> &KernelContext<T, K, D> {
+        &self.kernel
+    }
+
+    /// The equation of state.
+    pub fn eos(&self) -> &Tait {
+        &self.eos
+    }
+
+    /// Gravity (m/s^2).
+    pub fn gravity(&self) -> Vector<T, D> {
+        self.gravity
+    }
+
+    /// The interaction accelerations of the last pass (without gravity, m/s^2), per particle.
+    pub fn accelerations(&self) -> &[Vector<T, D>] {
+        &self.acc
+    }
+
+    /// The density rates of the last pass (kg/m^3/s), per particle.
+    pub fn density_rates(&self) -> &[T] {
+        &self.drho
+    }
+
+    /// Computes pressures and rates at the current state without advancing (re-sorts).
+    pub fn evaluate_rates(&mut self) -> Result<(), SimulationError> {
+        self.compute_rates(true)
+    }
+
+    fn wrap_periodic(&mut self) {
+        let dom = self.domain;
+        self.particles.pos.par_iter_mut().for_each(|x| {
+            for k in 0..D {
+                if let Axis::Periodic { lo, hi } = dom[k] {
+                    let len = hi - lo;
+                    while x[k] < lo {
+                        x[k] += len;
+                    }
+                    while x[k] >= hi {
+                        x[k] -= len;
+                    }
+                }
+            }
+        });
+    }
+
+    /// The post-step checks; the first offending particle (lowest index) is reported.
+    fn check(&self) -> Result<(), SimulationError> {
+        let p = &self.particles;
+        let (lo, hi) = self.density_band;
+        let dom = &self.domain;
+        let bad = (0..p.len()).into_par_iter().find_map_first(|i| {
+            let x = &p.pos[i];
+            if let Some(c) = x.iter().find(|c| !c.is_finite()) {
+                return Some((i, BlowUpQuantity::Position, c.to_f64_lossless()));
+            }
+            if let Some(c) = p.vel[i].iter().find(|c| !c.is_finite()) {
+                return Some((i, BlowUpQuantity::Velocity, c.to_f64_lossless()));
+            }
+            let r = p.rho[i];
+            if !(r.is_finite() && r >= lo && r <= hi) {
+                return Some((i, BlowUpQuantity::Density, r.to_f64_lossless()));
+            }
+            if p.kind[i].is_fluid() {
+                for k in 0..D {
+                    if let Axis::Bounded { lo, hi } = dom[k] {
+                        if x[k] < lo || x[k] > hi {
+                            return Some((
+                                i,
+                                BlowUpQuantity::OutsideDomain,
+                                x[k].to_f64_lossless(),
+                            ));
+                        }
+                    }
+                }
+            }
+            None
+        });
+        match bad {
+            None => Ok(()),
+            Some((i, quantity, value)) => Err(self.blow_up(i, quantity, value)),
+        }
+    }
+
+    #[cold]
+    fn blow_up(&self, i: usize, quantity: BlowUpQuantity, value: f64) -> SimulationError {
+        SimulationError::BlowUp {
+            step: self.stats.steps,
+            time: self.time,
+            particle: self.particles.id[i],
+            kind: match self.particles.kind[i] {
+                ParticleKind::Fluid => "fluid",
+                ParticleKind::FixedBoundary => "fixed boundary",
+                ParticleKind::MovingBoundary => "moving boundary",
+            },
+            quantity,
+            value,
+        }
+    }
+}
+
+impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
+    Stepper<T, D> for Solver<D, K, V, I, F, T>
+{
+    fn compute_rates(&mut self, resort: bool) -> Result<(), SimulationError> {
+        self.wrap_periodic();
+        self.cells.build(&self.particles.pos);
+        if resort {
+            self.particles
+                .permute(self.cells.order(), &mut self.scratch);
+            self.cells.mark_reordered();
+        }
+        let eos = &self.eos;
+        self.particles
+            .press
+            .par_iter_mut()
+            .zip(self.particles.rho.par_iter())
+            .for_each(|(p, &r)| *p = eos.pressure(r));
+        interaction::interact(
+            &self.kernel,
+            &self.visc,
+            &self.diff,
+            &self.env,
+            &self.cells,
+            &self.particles,
+            interaction::Rates {
+                acc: &mut self.acc,
+                drho: &mut self.drho,
+                visc_dt: &mut self.visc_dt,
+                pairs: &mut self.pairs,
+            },
+        );
+        self.stats.pair_interactions += self.pairs.par_iter().map(|&n| n as u64).sum::<u64>();
+        self.stats.interaction_passes += 1;
+        Ok(())
+    }
+
+    fn time_step(&self, t_limit: f64) -> f64 {
+        let p = &self.particles;
+        let (amax, vmax, vdt) = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| {
+                (
+                    self.acc[i].norm().to_f64_lossless(),
+                    p.vel[i].norm().to_f64_lossless(),
+                    self.visc_dt[i].to_f64_lossless(),
+                )
+            })
+            .reduce(
+                || (0.0, 0.0, 0.0),
+                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
+        let h = self.kernel.h().to_f64_lossless();
+        let c0 = self.eos.c0();
+        // Seed eqs. 2.24-2.25 as implemented in DualSPHysics (REFERENCES.md section 2).
+        let dt_f = if amax > 0.0 {
+            (h / amax).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let dt_cv = h / (c0.max(10.0 * vmax) + h * vdt);
+        let mut dt = self.cfl * dt_f.min(dt_cv);
+        if let Some(l) = self.visc.dt_limit(h) {
+            dt = dt.min(l);
+        }
+        let remaining = t_limit - self.time;
+        if remaining > 0.0 && remaining < dt {
+            dt = remaining;
+        }
+        dt
+    }
+
+    fn view(&mut self) -> StepView<'_, T, D> {
+        let p = &mut self.particles;
+        StepView {
+            pos: &mut p.pos,
+            vel: &mut p.vel,
+            rho: &mut p.rho,
+            pos_saved: &mut p.pos_saved,
+            vel_saved: &mut p.vel_saved,
+            rho_saved: &mut p.rho_saved,
+            kind: &p.kind,
+            acc: &self.acc,
+            drho: &self.drho,
+            gravity: self.gravity,
+            rho0: self.env.rho0,
+        }
+    }
+
+    fn move_boundaries(&mut self, t: f64) {
+        if self.motions.is_empty() {
+            return;
+        }
+        let motions = &self.motions;
+        let p = &mut self.particles;
+        p.pos
+            .par_iter_mut()
+            .zip(p.vel.par_iter_mut())
+            .zip(p.pos_ref.par_iter())
+            .zip(p.motion.par_iter())
+            .for_each(|(((x, v), xr), &m)| {
+                if let Some(mo) = motions.get(m as usize) {
+                    let r = xr.map(|c| c.to_f64_lossless());
+                    *x = mo.position(&r, t).map(T::lit);
+                    *v = mo.velocity(&r, t).map(T::lit);
+                }
+            });
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+}
