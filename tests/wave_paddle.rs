@@ -288,3 +288,28 @@ fn motion_file_formats_and_errors() {
     ));
     assert!(MotionSeries::new(vec![0.0, 1.0], vec![0.0]).is_err());
 }
+
+#[test]
+fn paddle_phase_agrees_with_the_spatial_convention() {
+    // The paddle phase is the elevation phase *at the paddle* of the target sea (propagated
+    // with eta = a cos(omega t - k x + phi0), a wave travelling to +x: its crest at x = c t)
+    // minus a quarter period.
+    use sphwave::wave::synthesis::LinearSea;
+    let target = vec![
+        Component::new(0.6, 0.01, 0.3).unwrap(),
+        Component::new(1.1, 0.004, -2.0).unwrap(),
+    ];
+    let (xp, xt, h) = (-1.0, 6.0, 0.9);
+    let sea = LinearSea::new(target.clone(), xt, h, G).unwrap();
+    let at_paddle = sea.components_at(xp);
+    let cfg = PaddleConfig::new(PaddleKind::Piston, h, xp, xt).unwrap();
+    let pc = cfg.paddle_components(&target).unwrap();
+    for (p, e) in pc.iter().zip(&at_paddle) {
+        assert!(wrap_phase(p.phase - (e.phase - FRAC_PI_2)).abs() < 1e-12);
+    }
+    // And the crest of a single component moves towards +x at the phase speed.
+    let lw = LinearWave::from_frequency(0.6, h, G).unwrap();
+    let one = LinearSea::new(vec![Component::new(0.6, 0.01, 0.0).unwrap()], 0.0, h, G).unwrap();
+    let dt = 0.1;
+    assert!((one.elevation(lw.phase_speed() * dt, dt) - 0.01).abs() < 1e-15);
+}

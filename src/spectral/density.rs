@@ -50,7 +50,8 @@ impl SpectralDensity {
     pub fn hm0(&self) -> f64 {
         4.0 * self.moment(0, None).sqrt()
     }
-    /// Peak period `Tp = 1 / f_peak` (s), `f_peak` the bin of largest density (`n >= 1`).
+    /// Peak period `Tp = 1 / f_peak` (s), `f_peak` the first bin of largest density
+    /// (`n >= 1`); infinite when there is no such bin (a two-sample record).
     pub fn tp(&self) -> f64 {
         let (n, _) =
             self.density

@@ -17,7 +17,8 @@ use crate::error::require_positive;
 /// Fenton & McKee (1990), `x0 = k0h (tanh(k0h^(3/4)))^(-2/3)` with `k0h = omega^2 h / g`
 /// (better than 1.5 % everywhere), is refined by Newton's method on `x tanh(x) - k0h` until the
 /// step is below a few ulps. The relative residual `|g k tanh(kh) - omega^2| / omega^2` is below
-/// `1e-13` for `k h` from `1e-8` to beyond `1e3` (tested over `[1e-3, 50]`).
+/// `1e-12` (tested for `k h` over `[1e-3, 50]`; for `k0h > 40`, `tanh(kh)` is 1 in `f64` and
+/// `k = omega^2 / g` exactly).
 ///
 /// # Errors
 /// [`ConfigError::OutOfRange`] naming `omega`, `depth` or `g` when one is not finite and > 0.

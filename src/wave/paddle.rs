@@ -214,7 +214,7 @@ impl PaddleConfig {
         let x = raw
             .iter()
             .zip(times)
-            .map(|(&x, &t)| x * self.ramp(t))
+            .map(|(&x, &t)| ramped(x, self.ramp(t)))
             .collect();
         MotionSeries::new(times.to_vec(), x)
     }
@@ -261,11 +261,16 @@ impl PaddleConfig {
             .iter()
             .map(|&t| {
                 let base = first.value(t) + x2 * (2.0 * (om * t + phi_p)).sin();
-                base * self.ramp(t)
+                ramped(base, self.ramp(t))
             })
             .collect();
         MotionSeries::new(times.to_vec(), x)
     }
+}
+
+/// `x r`, with an exact `+0.0` where the ramp is zero (no `-0.0` in motion files).
+fn ramped(x: f64, r: f64) -> f64 {
+    if r == 0.0 { 0.0 } else { x * r }
 }
 
 /// Rotation angle (rad) of a flap hinged at the bed whose horizontal displacement at the still

@@ -202,6 +202,14 @@ pub fn frequency_bins(
             // A relative slack of 1e-9 keeps edges that are bins up to rounding.
             let j0 = (band.f_lo / df * (1.0 - 1e-9)).ceil().max(1.0) as u64;
             let j1 = (band.f_hi / df * (1.0 + 1e-9)).floor() as u64;
+            const MAX_BINS: u64 = 10_000_000;
+            if j1 >= j0 && j1 - j0 >= MAX_BINS {
+                return Err(ConfigError::out_of_range(
+                    "duration",
+                    duration,
+                    format!("small enough for at most {MAX_BINS} bins in the band"),
+                ));
+            }
             let bins: Vec<_> = (j0..=j1).map(|j| (j as f64 * df, df)).collect();
             if bins.is_empty() {
                 return Err(ConfigError::Invalid {
