@@ -105,3 +105,32 @@ fn order_is_a_permutation_grouped_by_cell() {
     o.sort_unstable();
     assert_eq!(o, (0..100).collect::<Vec<_>>());
 }
+
+/// After the caller re-sorts its positions by `order` and calls `mark_reordered`, queries
+/// return the new indices and the same neighbour sets.
+#[test]
+fn reordered_queries_match_brute_force() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+    for periodic in [false, true] {
+        let pts: Vec<Vector<f64, 2>> = (0..500)
+            .map(|_| Vector::<f64, 2>::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)))
+            .collect();
+        let axis = if periodic {
+            Axis::Periodic { lo: 0.0, hi: 1.0 }
+        } else {
+            Axis::Bounded { lo: 0.0, hi: 1.0 }
+        };
+        let mut cl = CellList::<f64, 2>::new([axis; 2], 0.1).unwrap();
+        cl.build(&pts);
+        let sorted: Vec<Vector<f64, 2>> = cl.order().iter().map(|&i| pts[i]).collect();
+        cl.mark_reordered();
+        let period = periodic.then_some([1.0; 2]);
+        for x in &sorted {
+            let mut got = Vec::new();
+            cl.for_each_neighbour(&sorted, x, |b, _, _| got.push(b));
+            got.sort_unstable();
+            assert_eq!(got, brute(&sorted, x, 0.1, period));
+        }
+    }
+}

@@ -59,6 +59,7 @@ pub struct CellList<T: Real, const D: usize> {
     cell_start: Vec<usize>,
     cell_of: Vec<usize>,
     order: Vec<usize>,
+    sorted: bool,
 }
 
 impl<T: Real, const D: usize> CellList<T, D> {
@@ -111,6 +112,7 @@ impl<T: Real, const D: usize> CellList<T, D> {
             cell_start: vec![0; total + 1],
             cell_of: Vec::new(),
             order: Vec::new(),
+            sorted: false,
         })
     }
 
@@ -213,6 +215,7 @@ impl<T: Real, const D: usize> CellList<T, D> {
             self.cell_start[c] = self.cell_start[c - 1];
         }
         self.cell_start[0] = 0;
+        self.sorted = false;
     }
 
     /// Declares that the caller has permuted its arrays by [`CellList::order`]: the list now
@@ -221,6 +224,7 @@ impl<T: Real, const D: usize> CellList<T, D> {
         for (k, o) in self.order.iter_mut().enumerate() {
             *o = k;
         }
+        self.sorted = true;
     }
 
     /// Calls `f(b, r_ab, r2)` for every particle `b` with `|x - x_b| < radius`, where
@@ -236,16 +240,32 @@ impl<T: Real, const D: usize> CellList<T, D> {
         x: &Vector<T, D>,
         mut f: F,
     ) {
+        self.for_each_neighbour_raw(positions, x, |b, r, r2| f(b, Vector::<T, D>::from(r), r2));
+    }
+
+    /// As [`CellList::for_each_neighbour`], with the separation as a plain array (the form
+    /// the solver's pair loop uses: fixed-size array loops compile to straight-line code).
+    #[inline(always)]
+    pub fn for_each_neighbour_raw<F: FnMut(usize, [T; D], T)>(
+        &self,
+        positions: &[Vector<T, D>],
+        x: &Vector<T, D>,
+        mut f: F,
+    ) {
         let c = self.cell_coord(x);
-        let mut count = 1usize;
-        for _ in 0..D {
-            count *= 3;
+        // Rows: the 3^(D-1) offsets of axes 1..D; along axis 0 the cells cx-1..=cx+1 of a row
+        // are consecutive in the sort, so each row is one contiguous run of particles (two on a
+        // periodic axis 0 at the wrap).
+        let mut rows = 1usize;
+        for _ in 1..D {
+            rows *= 3;
         }
-        'offsets: for code in 0..count {
+        let n0 = self.ncell[0] as isize;
+        'rows: for code in 0..rows {
             let mut rem = code;
-            let mut nc = [0usize; D];
+            let mut nc = c;
             let mut shift = Vector::<T, D>::zeros();
-            for k in 0..D {
+            for k in 1..D {
                 let off = (rem % 3) as isize - 1;
                 rem /= 3;
                 let n = self.ncell[k] as isize;
@@ -259,16 +279,75 @@ impl<T: Real, const D: usize> CellList<T, D> {
                         shift[k] = -self.period[k];
                     }
                 } else if i < 0 || i >= n {
-                    continue 'offsets;
+                    continue 'rows;
                 }
                 nc[k] = i as usize;
             }
-            let lin = self.linear(&nc);
-            for &b in &self.order[self.cell_start[lin]..self.cell_start[lin + 1]] {
-                // A cell wrapped from below the origin holds particles near `hi`, whose
-                // image is one period down: r = x - (x_b - L) = x - x_b + L.
-                let r = x - positions[b] + shift;
-                let r2 = r.norm_squared();
+            let cx = c[0] as isize;
+            let (lo, hi) = (cx - 1, cx + 1);
+            if self.axes[0].is_periodic() {
+                // Main piece clamped to the grid, plus the wrapped cell with its shift.
+                let (a, b) = (lo.max(0), hi.min(n0 - 1));
+                self.scan_cells(
+                    positions, x, &mut nc, a as usize, b as usize, &shift, &mut f,
+                );
+                if lo < 0 {
+                    let mut s = shift;
+                    s[0] = self.period[0];
+                    let w = (n0 - 1) as usize;
+                    self.scan_cells(positions, x, &mut nc, w, w, &s, &mut f);
+                }
+                if hi >= n0 {
+                    let mut s = shift;
+                    s[0] = -self.period[0];
+                    self.scan_cells(positions, x, &mut nc, 0, 0, &s, &mut f);
+                }
+            } else {
+                let (a, b) = (lo.max(0) as usize, hi.min(n0 - 1) as usize);
+                self.scan_cells(positions, x, &mut nc, a, b, &shift, &mut f);
+            }
+        }
+    }
+
+    /// Visits the particles of cells `a..=b` along axis 0 of the row `nc` (axes 1..D), whose
+    /// images are moved by `shift`: r = x - x_b + shift (a cell wrapped from below the origin
+    /// holds particles near `hi`, whose image is one period down).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn scan_cells<F: FnMut(usize, [T; D], T)>(
+        &self,
+        positions: &[Vector<T, D>],
+        x: &Vector<T, D>,
+        nc: &mut [usize; D],
+        a: usize,
+        b: usize,
+        shift: &Vector<T, D>,
+        f: &mut F,
+    ) {
+        nc[0] = a;
+        let first = self.cell_start[self.linear(nc)];
+        nc[0] = b;
+        let last = self.cell_start[self.linear(nc) + 1];
+        let xs: [T; D] = std::array::from_fn(|k| x[k] + shift[k]);
+        let sep = |xb: &Vector<T, D>| {
+            let xb: &[T; D] = &xb.data.0[0];
+            let r: [T; D] = std::array::from_fn(|k| xs[k] - xb[k]);
+            let mut r2 = T::zero();
+            for c in r {
+                r2 += c * c;
+            }
+            (r, r2)
+        };
+        if self.sorted {
+            for (b, xb) in positions[first..last].iter().enumerate() {
+                let (r, r2) = sep(xb);
+                if r2 < self.radius_sq {
+                    f(first + b, r, r2);
+                }
+            }
+        } else {
+            for &b in &self.order[first..last] {
+                let (r, r2) = sep(&positions[b]);
                 if r2 < self.radius_sq {
                     f(b, r, r2);
                 }

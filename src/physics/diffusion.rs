@@ -16,7 +16,7 @@ pub trait DensityDiffusion: Copy + Send + Sync + std::fmt::Debug + 'static {
     const NAME: &'static str;
     /// Contribution of fluid neighbour `b` to `D_a` (kg/m^3/s); `z_ab = z_a - z_b` (m) along the
     /// vertical (last) axis.
-    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, z_ab: T, env: &PairEnv<T>) -> T;
+    fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T;
 }
 
 /// No density diffusion: zero-sized, compiles to nothing.
@@ -26,7 +26,7 @@ pub struct NoDiffusion;
 impl DensityDiffusion for NoDiffusion {
     const NAME: &'static str = "none";
     #[inline(always)]
-    fn drho<T: Real, const D: usize>(&self, _p: &Pair<T, D>, _z: T, _env: &PairEnv<T>) -> T {
+    fn drho<T: Real>(&self, _p: &Pair<T>, _z: T, _env: &PairEnv<T>) -> T {
         T::zero()
     }
 }
@@ -73,23 +73,68 @@ delta_ctor!(Fourtakas);
 impl DensityDiffusion for MolteniColagrossi {
     const NAME: &'static str = "Molteni-Colagrossi";
     #[inline(always)]
-    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, _z: T, env: &PairEnv<T>) -> T {
+    fn drho<T: Real>(&self, p: &Pair<T>, _z: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
-        T::lit(2.0 * self.delta) * env.h * env.c0 * (p.rho_a / p.rho_b - T::one()) * p.m_b * rdw
-            / (p.r2 + env.eta2)
+        T::lit(2.0 * self.delta)
+            * env.h
+            * env.c0
+            * (p.rho_a * p.inv_rho_b - T::one())
+            * p.m_b
+            * rdw
+            * p.inv_r2_eta2
+    }
+}
+
+/// `(1 + eps)^(1/gamma) - 1`. For `|eps| < 0.02` (every pair of a weakly compressible
+/// fluid: `eps = rho0 g z_ab / B ~ 1e-3` at `|z_ab| <= 2h`) the binomial series to `eps^4`,
+/// whose truncation error (the `eps^5` term, coefficient 0.021 for gamma = 7) is below
+/// `0.15 eps^4 <= 2.4e-8` relative to the result (1.5e-13 at `eps = 1e-3`); otherwise
+/// `powf`. The series avoids a `powf` per pair, which cost a fifth of the step time.
+#[inline(always)]
+fn pow_inv_gamma_minus_one<T: Real>(eps: T, ig: T) -> T {
+    if eps.abs() < T::lit(0.02) {
+        let one = T::one();
+        let c2 = ig * (ig - one) * T::lit(0.5);
+        let c3 = c2 * (ig - T::lit(2.0)) / T::lit(3.0);
+        let c4 = c3 * (ig - T::lit(3.0)) * T::lit(0.25);
+        eps * (ig + eps * (c2 + eps * (c3 + eps * c4)))
+    } else {
+        (T::one() + eps).powf(ig) - T::one()
     }
 }
 
 impl DensityDiffusion for Fourtakas {
     const NAME: &'static str = "Fourtakas";
     #[inline(always)]
-    fn drho<T: Real, const D: usize>(&self, p: &Pair<T, D>, z_ab: T, env: &PairEnv<T>) -> T {
+    fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
-        let x = T::one() + env.rho0 * env.g * z_ab / env.b;
-        let rho_h = env.rho0 * (x.powf(env.inv_gamma) - T::one());
-        -T::lit(2.0 * self.delta) * env.h * env.c0 * ((p.rho_b - p.rho_a) - rho_h) * rdw
-            / (p.r2 + env.eta2)
+        let eps = env.hydro_coef * z_ab;
+        let rho_h = env.rho0 * pow_inv_gamma_minus_one(eps, env.inv_gamma);
+        -T::lit(2.0 * self.delta)
+            * env.h
+            * env.c0
+            * ((p.rho_b - p.rho_a) - rho_h)
+            * rdw
+            * p.inv_r2_eta2
             * p.m_b
-            / p.rho_b
+            * p.inv_rho_b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pow_inv_gamma_minus_one;
+
+    #[test]
+    fn series_matches_powf() {
+        let ig = 1.0 / 7.0;
+        for &e in &[-0.0199, -1e-3, -1e-6, 0.0, 1e-6, 1e-3, 0.0199, 0.05, -0.3] {
+            let want = (1.0f64 + e).powf(ig) - 1.0;
+            let got = pow_inv_gamma_minus_one(e, ig);
+            assert!(
+                (got - want).abs() <= 2.5e-8 * want.abs() + 1e-16,
+                "{e}: {got} vs {want}"
+            );
+        }
     }
 }

@@ -1,24 +1,27 @@
 //! The data of one particle pair, computed once in the pair loop and handed to every term.
 
-use crate::dim::Vector;
 use crate::real::Real;
 
-/// One interacting pair `(a, b)`: `r_ab = x_a - x_b`, `v_ab = v_a - v_b`,
-/// `grad W_ab = fac * r_ab` (`fac = (1/r) dW/dr`).
+/// One interacting pair `(a, b)` seen from `a`, as scalars: `r_ab = x_a - x_b`,
+/// `v_ab = v_a - v_b`, `grad W_ab = fac * r_ab` (`fac = (1/r) dW/dr`). Every pair term of the
+/// crate acts along `r_ab` or `v_ab`, so it is fully described by these scalars and two
+/// coefficients (see [`crate::physics::Viscosity::coefficients`]).
 #[derive(Debug, Clone, Copy)]
-pub struct Pair<T: Real, const D: usize> {
-    /// Separation `x_a - x_b` (m, minimum image on periodic axes).
-    pub r_ab: Vector<T, D>,
+pub struct Pair<T: Real> {
     /// `|r_ab|^2` (m^2).
     pub r2: T,
-    /// Velocity difference `v_a - v_b` (m/s).
-    pub v_ab: Vector<T, D>,
+    /// `v_ab . r_ab` (m^2/s).
+    pub vr: T,
     /// `(1/r) dW/dr`, so that `grad_a W_ab = fac * r_ab` (1/m^(d+2)).
     pub fac: T,
-    /// Densities of a and b (kg/m^3).
+    /// Density of a (kg/m^3).
     pub rho_a: T,
     /// Density of b (kg/m^3).
     pub rho_b: T,
+    /// `1 / rho_b` (m^3/kg).
+    pub inv_rho_b: T,
+    /// `1 / (r_ab^2 + eta^2)` (1/m^2).
+    pub inv_r2_eta2: T,
     /// Mass of b (kg).
     pub m_b: T,
     /// True when b is a boundary particle.
@@ -44,4 +47,6 @@ pub struct PairEnv<T: Real> {
     pub inv_gamma: T,
     /// `|g|` (m/s^2), gravity acting along `-e_(D-1)` (the last axis is vertical).
     pub g: T,
+    /// `rho0 |g| / B` (1/m), the hydrostatic coefficient of the Fourtakas term.
+    pub hydro_coef: T,
 }

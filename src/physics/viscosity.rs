@@ -1,7 +1,6 @@
 //! Viscosity options for the momentum equation.
 
 use super::pair::{Pair, PairEnv};
-use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::real::Real;
 
@@ -9,8 +8,9 @@ use crate::real::Real;
 pub trait Viscosity: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Name used in reports.
     const NAME: &'static str;
-    /// Viscous acceleration contribution of `b` on `a` (m/s^2).
-    fn acc<T: Real, const D: usize>(&self, p: &Pair<T, D>, env: &PairEnv<T>) -> Vector<T, D>;
+    /// The viscous acceleration of `b` on `a` as `c_r r_ab + c_v v_ab` (m/s^2): returns
+    /// `(c_r, c_v)`.
+    fn coefficients<T: Real>(&self, p: &Pair<T>, env: &PairEnv<T>) -> (T, T);
     /// An extra time-step limit (s) the term imposes at smoothing length `h` (m), if any.
     fn dt_limit(&self, _h: f64) -> Option<f64> {
         None
@@ -24,8 +24,8 @@ pub struct NoViscosity;
 impl Viscosity for NoViscosity {
     const NAME: &'static str = "none";
     #[inline(always)]
-    fn acc<T: Real, const D: usize>(&self, _p: &Pair<T, D>, _env: &PairEnv<T>) -> Vector<T, D> {
-        Vector::<T, D>::zeros()
+    fn coefficients<T: Real>(&self, _p: &Pair<T>, _env: &PairEnv<T>) -> (T, T) {
+        (T::zero(), T::zero())
     }
 }
 
@@ -69,20 +69,20 @@ impl Default for Artificial {
 impl Viscosity for Artificial {
     const NAME: &'static str = "artificial";
     #[inline(always)]
-    fn acc<T: Real, const D: usize>(&self, p: &Pair<T, D>, env: &PairEnv<T>) -> Vector<T, D> {
-        let vr = p.v_ab.dot(&p.r_ab);
+    fn coefficients<T: Real>(&self, p: &Pair<T>, env: &PairEnv<T>) -> (T, T) {
+        let vr = p.vr;
         if vr < T::zero() {
             let alpha = T::lit(if p.b_is_boundary {
                 self.alpha * self.bound_factor
             } else {
                 self.alpha
             });
-            let mu = env.h * vr / (p.r2 + env.eta2);
-            let rho_mean = T::lit(0.5) * (p.rho_a + p.rho_b);
-            let pi_ab = -alpha * env.c0 * mu / rho_mean;
-            p.r_ab * (-p.m_b * pi_ab * p.fac)
+            let mu = env.h * vr * p.inv_r2_eta2;
+            // Pi_ab = -alpha c0 mu / rho_mean with rho_mean = (rho_a + rho_b) / 2.
+            let pi_ab = -T::lit(2.0) * alpha * env.c0 * mu / (p.rho_a + p.rho_b);
+            (-p.m_b * pi_ab * p.fac, T::zero())
         } else {
-            Vector::<T, D>::zeros()
+            (T::zero(), T::zero())
         }
     }
 }
@@ -110,10 +110,11 @@ impl Laminar {
 impl Viscosity for Laminar {
     const NAME: &'static str = "laminar";
     #[inline(always)]
-    fn acc<T: Real, const D: usize>(&self, p: &Pair<T, D>, env: &PairEnv<T>) -> Vector<T, D> {
+    fn coefficients<T: Real>(&self, p: &Pair<T>, env: &PairEnv<T>) -> (T, T) {
         let rdw = p.r2 * p.fac; // r_ab . grad W_ab
-        let c = p.m_b * T::lit(4.0 * self.nu) * rdw / ((p.rho_a + p.rho_b) * (p.r2 + env.eta2));
-        p.v_ab * c
+        let _ = env;
+        let c = p.m_b * T::lit(4.0 * self.nu) * rdw * p.inv_r2_eta2 / (p.rho_a + p.rho_b);
+        (T::zero(), c)
     }
     fn dt_limit(&self, h: f64) -> Option<f64> {
         Some(0.125 * h * h / self.nu)

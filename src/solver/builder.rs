@@ -208,6 +208,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             },
         });
         let cells = CellList::new(domain, kernel.support_radius())?;
+        let g_abs = self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
         let env = PairEnv {
             h: T::lit(self.h),
             eta2: T::lit(0.01 * self.h * self.h),
@@ -216,7 +217,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             b: T::lit(self.eos.b()),
             gamma: T::lit(self.eos.gamma()),
             inv_gamma: T::lit(1.0 / self.eos.gamma()),
-            g: T::lit(self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()),
+            g: T::lit(g_abs),
+            hydro_coef: T::lit(rho0 * g_abs / self.eos.b()),
         };
         let mut particles = self.particles;
         for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
@@ -235,6 +237,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             scratch: PermuteScratch::default(),
             acc: vec![Vector::<T, D>::zeros(); n],
             drho: vec![T::zero(); n],
+            inv_rho: vec![T::zero(); n],
             visc_dt: vec![T::zero(); n],
             pairs: vec![0; n],
             motions: self.motions,

@@ -40,9 +40,17 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     env: &PairEnv<T>,
     cells: &CellList<T, D>,
     p: &Particles<T, D>,
+    inv_rho: &[T],
     out: Rates<'_, T, D>,
 ) {
     let pos = &p.pos[..];
+    let (vel, rho, mass, press, kind) = (
+        &p.vel[..],
+        &p.rho[..],
+        &p.mass[..],
+        &p.press[..],
+        &p.kind[..],
+    );
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -50,53 +58,65 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .zip(out.pairs.par_iter_mut())
         .enumerate()
         .for_each(|(a, (((acc_a, drho_a), vdt_a), np_a))| {
-            let xa = pos[a];
-            let va = p.vel[a];
-            let rho_a = p.rho[a];
-            let pa = p.press[a];
-            let fluid_a = p.kind[a].is_fluid();
-            let mut acc = Vector::<T, D>::zeros();
+            let va: [T; D] = vel[a].into();
+            let rho_a = rho[a];
+            let inv_rho_a = inv_rho[a];
+            let pa = press[a];
+            let fluid_a = kind[a].is_fluid();
+            let mut acc = [T::zero(); D];
             let mut drho = T::zero();
             let mut vmax = T::zero();
             let mut n = 0u32;
-            cells.for_each_neighbour(pos, &xa, |b, r_ab, r2| {
+            cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
                 if b == a {
                     return;
                 }
-                let b_boundary = p.kind[b].is_boundary();
+                let b_boundary = kind[b].is_boundary();
                 if !fluid_a && b_boundary {
                     return;
                 }
                 n += 1;
                 let fac = kernel.grad_factor(r2.sqrt());
-                let v_ab = va - p.vel[b];
-                let rho_b = p.rho[b];
-                let m_b = p.mass[b];
-                let vr = v_ab.dot(&r_ab);
-                drho += m_b * fac * vr * rho_a / rho_b;
+                let vb: &[T; D] = &vel[b].data.0[0];
+                let v_ab: [T; D] = std::array::from_fn(|k| va[k] - vb[k]);
+                let mut vr = T::zero();
+                for k in 0..D {
+                    vr += v_ab[k] * r_ab[k];
+                }
+                let rho_b = rho[b];
+                let inv_rho_b = inv_rho[b];
+                let m_b = mass[b];
+                let mfb = m_b * fac * inv_rho_b;
+                drho += mfb * vr * rho_a;
                 if fluid_a {
+                    let inv_r2_eta2 = T::one() / (r2 + env.eta2);
                     let pair = Pair {
-                        r_ab,
                         r2,
-                        v_ab,
+                        vr,
                         fac,
                         rho_a,
                         rho_b,
+                        inv_rho_b,
+                        inv_r2_eta2,
                         m_b,
                         b_is_boundary: b_boundary,
                     };
-                    let pterm = m_b * (pa + p.press[b]) / (rho_a * rho_b);
-                    acc += r_ab * (-pterm * fac) + visc.acc(&pair, env);
+                    let pterm_fac = mfb * (pa + press[b]) * inv_rho_a;
+                    let (c_r, c_v) = visc.coefficients(&pair, env);
+                    let c_r = c_r - pterm_fac;
+                    for k in 0..D {
+                        acc[k] += c_r * r_ab[k] + c_v * v_ab[k];
+                    }
                     if !b_boundary {
                         drho += diff.drho(&pair, r_ab[D - 1], env);
                     }
-                    let q = vr / (r2 + env.eta2);
+                    let q = vr * inv_r2_eta2;
                     if q > vmax {
                         vmax = q;
                     }
                 }
             });
-            *acc_a = acc;
+            *acc_a = Vector::<T, D>::from(acc);
             *drho_a = drho;
             *vdt_a = vmax;
             *np_a = n;

@@ -59,6 +59,7 @@ pub struct Solver<
     scratch: PermuteScratch<T, D>,
     acc: Vec<Vector<T, D>>,
     drho: Vec<T>,
+    inv_rho: Vec<T>,
     visc_dt: Vec<T>,
     pairs: Vec<u32>,
     motions: Vec<Box<dyn Motion<D>>>,
@@ -276,8 +277,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self.particles
             .press
             .par_iter_mut()
+            .zip(self.inv_rho.par_iter_mut())
             .zip(self.particles.rho.par_iter())
-            .for_each(|(p, &r)| *p = eos.pressure(r));
+            .for_each(|((p, ir), &r)| {
+                *p = eos.pressure(r);
+                *ir = T::one() / r;
+            });
         interaction::interact(
             &self.kernel,
             &self.visc,
@@ -285,6 +290,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &self.env,
             &self.cells,
             &self.particles,
+            &self.inv_rho,
             interaction::Rates {
                 acc: &mut self.acc,
                 drho: &mut self.drho,
