@@ -238,6 +238,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             acc: vec![Vector::<T, D>::zeros(); n],
             drho: vec![T::zero(); n],
             inv_rho: vec![T::zero(); n],
+            fluid_mask: vec![T::zero(); n],
             visc_dt: vec![T::zero(); n],
             pairs: vec![0; n],
             motions: self.motions,

@@ -13,7 +13,15 @@
 //! - the time-step term `max_b v_ab . r_ab / (r_ab^2 + eta^2)`.
 //!
 //! A boundary particle `a` (DBC, Crespo et al. 2007, CMC 5) takes only the continuity term,
-//! from fluid neighbours; boundary-boundary pairs are skipped.
+//! from fluid neighbours; boundary-boundary pairs contribute nothing.
+//!
+//! Layout for speed: for each particle the neighbours within the support are first collected
+//! into a fixed-size stack buffer (indices and separations), their data gathered into local
+//! arrays, and the pair terms then evaluated in a branch-free loop over lanes of
+//! [`LANES`] pairs, each lane with its own partial sums, added in a fixed order at the end. The
+//! compiler turns that loop into SIMD code. Buffers are padded with null pairs (the particle
+//! itself at zero separation, whose every term is exactly zero). Summation order is fixed by
+//! the grid, the sort and the lane layout: results do not depend on the number of threads.
 
 use crate::dim::Vector;
 use crate::kernel::{Kernel, KernelContext};
@@ -23,12 +31,72 @@ use crate::physics::{DensityDiffusion, Pair, PairEnv, Viscosity};
 use crate::real::Real;
 use rayon::prelude::*;
 
+/// Pairs evaluated together in the SIMD-friendly inner loop.
+pub const LANES: usize = 8;
+/// Capacity of the per-particle neighbour buffer (a multiple of [`LANES`]); a particle with
+/// more neighbours is processed in several batches.
+const CAP: usize = 128;
+
 /// Output buffers of one interaction pass.
 pub(crate) struct Rates<'a, T: Real, const D: usize> {
     pub acc: &'a mut [Vector<T, D>],
     pub drho: &'a mut [T],
     pub visc_dt: &'a mut [T],
     pub pairs: &'a mut [u32],
+}
+
+/// Per-particle inputs shared by all pairs: `1/rho` and a fluid mask (1 fluid, 0 boundary).
+pub(crate) struct Derived<'a, T: Real> {
+    pub inv_rho: &'a [T],
+    pub fluid_mask: &'a [T],
+}
+
+/// The neighbours of one particle gathered into local arrays.
+struct Batch<T: Real, const D: usize> {
+    len: usize,
+    idx: [usize; CAP],
+    r: [[T; CAP]; D],
+    r2: [T; CAP],
+    v: [[T; CAP]; D],
+    rho: [T; CAP],
+    inv_rho: [T; CAP],
+    mass: [T; CAP],
+    press: [T; CAP],
+    mask: [T; CAP],
+}
+
+/// Lane-wise partial sums of one particle.
+struct Sums<T: Real, const D: usize> {
+    acc: [[T; LANES]; D],
+    drho: [T; LANES],
+    vmax: [T; LANES],
+}
+
+impl<T: Real, const D: usize> Sums<T, D> {
+    fn new() -> Self {
+        Self {
+            acc: [[T::zero(); LANES]; D],
+            drho: [T::zero(); LANES],
+            vmax: [T::zero(); LANES],
+        }
+    }
+}
+
+impl<T: Real, const D: usize> Batch<T, D> {
+    fn new() -> Self {
+        Self {
+            len: 0,
+            idx: [0; CAP],
+            r: [[T::zero(); CAP]; D],
+            r2: [T::zero(); CAP],
+            v: [[T::zero(); CAP]; D],
+            rho: [T::zero(); CAP],
+            inv_rho: [T::zero(); CAP],
+            mass: [T::zero(); CAP],
+            press: [T::zero(); CAP],
+            mask: [T::zero(); CAP],
+        }
+    }
 }
 
 /// Runs one interaction pass over all particles.
@@ -40,85 +108,148 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     env: &PairEnv<T>,
     cells: &CellList<T, D>,
     p: &Particles<T, D>,
-    inv_rho: &[T],
+    derived: &Derived<'_, T>,
     out: Rates<'_, T, D>,
 ) {
     let pos = &p.pos[..];
-    let (vel, rho, mass, press, kind) = (
-        &p.vel[..],
-        &p.rho[..],
-        &p.mass[..],
-        &p.press[..],
-        &p.kind[..],
-    );
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
         .zip(out.visc_dt.par_iter_mut())
         .zip(out.pairs.par_iter_mut())
         .enumerate()
-        .for_each(|(a, (((acc_a, drho_a), vdt_a), np_a))| {
-            let va: [T; D] = vel[a].into();
-            let rho_a = rho[a];
-            let inv_rho_a = inv_rho[a];
-            let pa = press[a];
-            let fluid_a = kind[a].is_fluid();
-            let mut acc = [T::zero(); D];
-            let mut drho = T::zero();
-            let mut vmax = T::zero();
-            let mut n = 0u32;
-            cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
-                if b == a {
-                    return;
-                }
-                let b_boundary = kind[b].is_boundary();
-                if !fluid_a && b_boundary {
-                    return;
-                }
-                n += 1;
-                let fac = kernel.grad_factor(r2.sqrt());
-                let vb: &[T; D] = &vel[b].data.0[0];
-                let v_ab: [T; D] = std::array::from_fn(|k| va[k] - vb[k]);
-                let mut vr = T::zero();
-                for k in 0..D {
-                    vr += v_ab[k] * r_ab[k];
-                }
-                let rho_b = rho[b];
-                let inv_rho_b = inv_rho[b];
-                let m_b = mass[b];
-                let mfb = m_b * fac * inv_rho_b;
-                drho += mfb * vr * rho_a;
-                if fluid_a {
-                    let inv_r2_eta2 = T::one() / (r2 + env.eta2);
-                    let pair = Pair {
-                        r2,
-                        vr,
-                        fac,
-                        rho_a,
-                        rho_b,
-                        inv_rho_b,
-                        inv_r2_eta2,
-                        m_b,
-                        b_is_boundary: b_boundary,
-                    };
-                    let pterm_fac = mfb * (pa + press[b]) * inv_rho_a;
-                    let (c_r, c_v) = visc.coefficients(&pair, env);
-                    let c_r = c_r - pterm_fac;
+        .for_each_init(
+            || Box::new(Batch::<T, D>::new()),
+            |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
+                let fluid_a = p.kind[a].is_fluid();
+                let mut sums = Sums::<T, D>::new();
+                let mut count = T::zero();
+                batch.len = 0;
+                cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
+                    if b == a {
+                        return;
+                    }
+                    let i = batch.len;
+                    batch.idx[i] = b;
                     for k in 0..D {
-                        acc[k] += c_r * r_ab[k] + c_v * v_ab[k];
+                        batch.r[k][i] = r_ab[k];
                     }
-                    if !b_boundary {
-                        drho += diff.drho(&pair, r_ab[D - 1], env);
+                    batch.r2[i] = r2;
+                    batch.len += 1;
+                    if batch.len == CAP {
+                        count += flush(batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums);
                     }
-                    let q = vr * inv_r2_eta2;
-                    if q > vmax {
-                        vmax = q;
-                    }
+                });
+                if batch.len > 0 {
+                    count += flush(batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums);
                 }
-            });
-            *acc_a = Vector::<T, D>::from(acc);
-            *drho_a = drho;
-            *vdt_a = vmax;
-            *np_a = n;
-        });
+                let mut acc = [T::zero(); D];
+                let mut drho = T::zero();
+                let mut vmax = T::zero();
+                for l in 0..LANES {
+                    for k in 0..D {
+                        acc[k] += sums.acc[k][l];
+                    }
+                    drho += sums.drho[l];
+                    vmax = vmax.max(sums.vmax[l]);
+                }
+                *acc_a = Vector::<T, D>::from(acc);
+                *drho_a = drho;
+                *vdt_a = vmax;
+                *np_a = count.to_f64_lossless() as u32;
+            },
+        );
+}
+
+/// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
+/// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    fluid_a: bool,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) -> T {
+    let len = batch.len;
+    let padded = len.div_ceil(LANES) * LANES;
+    // Null pairs: the particle itself at zero separation. With r = 0 and v_ab = 0 every term
+    // below is exactly zero, so padding changes no sum.
+    for i in len..padded {
+        batch.idx[i] = a;
+        for k in 0..D {
+            batch.r[k][i] = T::zero();
+        }
+        batch.r2[i] = T::zero();
+    }
+    for i in 0..padded {
+        let b = batch.idx[i];
+        let vb: &[T; D] = &p.vel[b].data.0[0];
+        for k in 0..D {
+            batch.v[k][i] = vb[k];
+        }
+        batch.rho[i] = p.rho[b];
+        batch.inv_rho[i] = derived.inv_rho[b];
+        batch.mass[i] = p.mass[b];
+        batch.press[i] = p.press[b];
+        batch.mask[i] = derived.fluid_mask[b];
+    }
+    let va: [T; D] = p.vel[a].into();
+    let rho_a = p.rho[a];
+    let inv_rho_a = derived.inv_rho[a];
+    let pa = p.press[a];
+    let mut count = T::zero();
+    for c in 0..padded / LANES {
+        for l in 0..LANES {
+            let i = c * LANES + l;
+            let r2 = batch.r2[i];
+            let fac = kernel.grad_factor(r2.sqrt());
+            let mut vr = T::zero();
+            let mut v_ab = [T::zero(); D];
+            for k in 0..D {
+                v_ab[k] = va[k] - batch.v[k][i];
+                vr += v_ab[k] * batch.r[k][i];
+            }
+            let (rho_b, inv_rho_b, m_b, mask) =
+                (batch.rho[i], batch.inv_rho[i], batch.mass[i], batch.mask[i]);
+            let mfb = m_b * fac * inv_rho_b;
+            let cont = mfb * vr * rho_a;
+            if fluid_a {
+                let inv_r2_eta2 = T::one() / (r2 + env.eta2);
+                let pair = Pair {
+                    r2,
+                    vr,
+                    fac,
+                    rho_a,
+                    rho_b,
+                    inv_rho_b,
+                    inv_r2_eta2,
+                    m_b,
+                    b_is_boundary: mask == T::zero(),
+                };
+                let (c_r, c_v) = visc.coefficients(&pair, env);
+                let c_r = c_r - mfb * (pa + batch.press[i]) * inv_rho_a;
+                for k in 0..D {
+                    sums.acc[k][l] += c_r * batch.r[k][i] + c_v * v_ab[k];
+                }
+                let z_ab = batch.r[D - 1][i];
+                sums.drho[l] += cont + mask * diff.drho(&pair, z_ab, env);
+                sums.vmax[l] = sums.vmax[l].max(vr * inv_r2_eta2);
+            } else {
+                // Boundary particle: continuity from fluid neighbours only.
+                sums.drho[l] += mask * cont;
+            }
+        }
+    }
+    for i in 0..len {
+        count += if fluid_a { T::one() } else { batch.mask[i] };
+    }
+    batch.len = 0;
+    count
 }

@@ -60,6 +60,7 @@ pub struct Solver<
     acc: Vec<Vector<T, D>>,
     drho: Vec<T>,
     inv_rho: Vec<T>,
+    fluid_mask: Vec<T>,
     visc_dt: Vec<T>,
     pairs: Vec<u32>,
     motions: Vec<Box<dyn Motion<D>>>,
@@ -278,10 +279,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             .press
             .par_iter_mut()
             .zip(self.inv_rho.par_iter_mut())
-            .zip(self.particles.rho.par_iter())
-            .for_each(|((p, ir), &r)| {
+            .zip(self.fluid_mask.par_iter_mut())
+            .zip(self.particles.rho.par_iter().zip(self.particles.kind.par_iter()))
+            .for_each(|(((p, ir), m), (&r, k))| {
                 *p = eos.pressure(r);
                 *ir = T::one() / r;
+                *m = if k.is_fluid() { T::one() } else { T::zero() };
             });
         interaction::interact(
             &self.kernel,
@@ -290,7 +293,10 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &self.env,
             &self.cells,
             &self.particles,
-            &self.inv_rho,
+            &interaction::Derived {
+                inv_rho: &self.inv_rho,
+                fluid_mask: &self.fluid_mask,
+            },
             interaction::Rates {
                 acc: &mut self.acc,
                 drho: &mut self.drho,
