@@ -107,6 +107,14 @@ impl Laminar {
     }
 }
 
+impl Default for Laminar {
+    /// `nu = 1e-6` m^2/s (water at about 20 C). `SolverBuilder::new` needs a default for every
+    /// option; set the actual value with `.viscosity(Laminar::new(nu)?)`.
+    fn default() -> Self {
+        Self { nu: 1e-6 }
+    }
+}
+
 impl Viscosity for Laminar {
     const NAME: &'static str = "laminar";
     #[inline(always)]
