@@ -30,6 +30,7 @@ pub mod operators;
 pub mod particles;
 pub mod physics;
 pub mod real;
+pub mod reference;
 pub mod scene;
 pub mod solver;
 pub mod spectral;

@@ -17,6 +17,10 @@ pub trait DensityDiffusion: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Contribution of fluid neighbour `b` to `D_a` (kg/m^3/s); `z_ab = z_a - z_b` (m) along the
     /// vertical (last) axis.
     fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T;
+    /// Checks that the term is valid for a scene with these constants and kernel support (m).
+    fn validate(&self, _env: &PairEnv<f64>, _support: f64) -> Result<(), ConfigError> {
+        Ok(())
+    }
 }
 
 /// No density diffusion: zero-sized, compiles to nothing.
@@ -85,26 +89,40 @@ impl DensityDiffusion for MolteniColagrossi {
     }
 }
 
-/// `(1 + eps)^(1/gamma) - 1`. For `|eps| < 0.02` (every pair of a weakly compressible
-/// fluid: `eps = rho0 g z_ab / B ~ 1e-3` at `|z_ab| <= 2h`) the binomial series to `eps^4`,
-/// whose truncation error (the `eps^5` term, coefficient 0.021 for gamma = 7) is below
-/// `0.15 eps^4 <= 2.4e-8` relative to the result (1.5e-13 at `eps = 1e-3`); otherwise
-/// `powf`. The series avoids a `powf` per pair, which cost a fifth of the step time.
+/// Largest `|eps| = rho0 g |z_ab| / B` the hydrostatic series of [`Fourtakas`] accepts.
+pub const FOURTAKAS_MAX_EPS: f64 = 0.05;
+
+/// `(1 + eps)^(1/gamma) - 1` by its binomial series to `eps^5`, for `|eps| <=`
+/// [`FOURTAKAS_MAX_EPS`]. A weakly compressible fluid has `eps = rho0 g z_ab / B ~ 1e-3` at
+/// `|z_ab| <= 2h`; the truncation error (the `eps^6` term, coefficient 0.017 for gamma = 7) is
+/// about `0.12 eps^5` relative to the result: `4e-8` at the limit, `1e-16` at `eps = 1e-3`.
+/// The series replaces a `powf` per pair (a fifth of the step time, and a call that keeps the
+/// pair loop from vectorising); the solver builder checks the limit.
 #[inline(always)]
 fn pow_inv_gamma_minus_one<T: Real>(eps: T, ig: T) -> T {
-    if eps.abs() < T::lit(0.02) {
-        let one = T::one();
-        let c2 = ig * (ig - one) * T::lit(0.5);
-        let c3 = c2 * (ig - T::lit(2.0)) / T::lit(3.0);
-        let c4 = c3 * (ig - T::lit(3.0)) * T::lit(0.25);
-        eps * (ig + eps * (c2 + eps * (c3 + eps * c4)))
-    } else {
-        (T::one() + eps).powf(ig) - T::one()
-    }
+    let one = T::one();
+    let c2 = ig * (ig - one) * T::lit(0.5);
+    let c3 = c2 * (ig - T::lit(2.0)) / T::lit(3.0);
+    let c4 = c3 * (ig - T::lit(3.0)) * T::lit(0.25);
+    let c5 = c4 * (ig - T::lit(4.0)) * T::lit(0.2);
+    eps * (ig + eps * (c2 + eps * (c3 + eps * (c4 + eps * c5))))
 }
 
 impl DensityDiffusion for Fourtakas {
     const NAME: &'static str = "Fourtakas";
+    fn validate(&self, env: &PairEnv<f64>, support: f64) -> Result<(), ConfigError> {
+        let eps = env.hydro_coef * support;
+        if eps > FOURTAKAS_MAX_EPS {
+            return Err(ConfigError::Invalid {
+                field: "diffusion (Fourtakas)".into(),
+                reason: format!(
+                    "rho0 g (2h) / B = {eps:.3e} exceeds {FOURTAKAS_MAX_EPS}: the fluid is too \
+                     compressible for this hydrostatic correction (raise c0, e.g. coefsound)"
+                ),
+            });
+        }
+        Ok(())
+    }
     #[inline(always)]
     fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
@@ -128,11 +146,11 @@ mod tests {
     #[test]
     fn series_matches_powf() {
         let ig = 1.0 / 7.0;
-        for &e in &[-0.0199, -1e-3, -1e-6, 0.0, 1e-6, 1e-3, 0.0199, 0.05, -0.3] {
+        for &e in &[-0.05, -0.0199, -1e-3, -1e-6, 0.0, 1e-6, 1e-3, 0.0199, 0.05] {
             let want = (1.0f64 + e).powf(ig) - 1.0;
             let got = pow_inv_gamma_minus_one(e, ig);
             assert!(
-                (got - want).abs() <= 2.5e-8 * want.abs() + 1e-16,
+                (got - want).abs() <= 5e-8 * want.abs() + 1e-16,
                 "{e}: {got} vs {want}"
             );
         }

@@ -10,7 +10,9 @@ mod eos;
 mod pair;
 mod viscosity;
 
-pub use diffusion::{DensityDiffusion, Fourtakas, MolteniColagrossi, NoDiffusion};
+pub use diffusion::{
+    DensityDiffusion, FOURTAKAS_MAX_EPS, Fourtakas, MolteniColagrossi, NoDiffusion,
+};
 pub use eos::Tait;
 pub use pair::{Pair, PairEnv};
 pub use viscosity::{Artificial, Laminar, NoViscosity, Viscosity};

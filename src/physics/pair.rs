@@ -24,8 +24,9 @@ pub struct Pair<T: Real> {
     pub inv_r2_eta2: T,
     /// Mass of b (kg).
     pub m_b: T,
-    /// True when b is a boundary particle.
-    pub b_is_boundary: bool,
+    /// 1 when b is a fluid particle, 0 when it is a boundary particle (a number rather than a
+    /// flag, so that pair terms can select without branching).
+    pub fluid_b: T,
 }
 
 /// Constants shared by all pairs of one interaction pass.

@@ -73,16 +73,15 @@ impl Viscosity for Artificial {
         // Branch-free: approaching pairs have v_ab . r_ab < 0, receding ones contribute 0. The
         // sign is random from pair to pair, so a branch here is mispredicted half the time.
         let vr = p.vr.min(T::zero());
-        let alpha = T::lit(if p.b_is_boundary {
-            self.alpha * self.bound_factor
-        } else {
-            self.alpha
-        });
+        // alpha for fluid neighbours, alpha * bound_factor for boundary ones.
+        let bf = T::lit(self.bound_factor);
+        let alpha = T::lit(self.alpha) * (bf + p.fluid_b * (T::one() - bf));
         let mu = env.h * vr * p.inv_r2_eta2;
         // Pi_ab = -alpha c0 mu / rho_mean with rho_mean = (rho_a + rho_b) / 2.
         let pi_ab = -T::lit(2.0) * alpha * env.c0 * mu / (p.rho_a + p.rho_b);
         (-p.m_b * pi_ab * p.fac, T::zero())
-    }}
+    }
+}
 
 /// Laminar viscosity, Lo & Shao (2002), Appl. Ocean Res. 24; seed eq. 2.15:
 /// `sum_b m_b 4 nu (r_ab . grad W_ab) / ((rho_a + rho_b)(r_ab^2 + eta^2)) v_ab`.

@@ -224,6 +224,18 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
             *pr = self.eos.pressure(r);
         }
+        let env64 = PairEnv::<f64> {
+            h: self.h,
+            eta2: 0.01 * self.h * self.h,
+            c0: self.eos.c0(),
+            rho0,
+            b: self.eos.b(),
+            gamma: self.eos.gamma(),
+            inv_gamma: 1.0 / self.eos.gamma(),
+            g: g_abs,
+            hydro_coef: rho0 * g_abs / self.eos.b(),
+        };
+        self.diff.validate(&env64, K::SUPPORT * self.h)?;
         Ok(Solver {
             kernel,
             visc: self.visc,

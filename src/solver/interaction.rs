@@ -23,6 +23,9 @@
 //! itself at zero separation, whose every term is exactly zero). Summation order is fixed by
 //! the grid, the sort and the lane layout: results do not depend on the number of threads.
 
+// Index loops over the fixed dimension and lanes are the point here: they unroll.
+#![allow(clippy::needless_range_loop)]
+
 use crate::dim::Vector;
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::CellList;
@@ -137,11 +140,15 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
                     batch.r2[i] = r2;
                     batch.len += 1;
                     if batch.len == CAP {
-                        count += flush(batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums);
+                        count += flush(
+                            batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
+                        );
                     }
                 });
                 if batch.len > 0 {
-                    count += flush(batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums);
+                    count += flush(
+                        batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
+                    );
                 }
                 let mut acc = [T::zero(); D];
                 let mut drho = T::zero();
@@ -200,11 +207,38 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
         batch.press[i] = p.press[b];
         batch.mask[i] = derived.fluid_mask[b];
     }
+    let mut count = T::zero();
+    if fluid_a {
+        fluid_pairs(batch, padded, a, kernel, visc, diff, env, p, derived, sums);
+    } else {
+        boundary_pairs(batch, padded, a, kernel, p, derived, sums);
+    }
+    for i in 0..len {
+        count += if fluid_a { T::one() } else { batch.mask[i] };
+    }
+    batch.len = 0;
+    count
+}
+
+/// Pair terms of a fluid particle `a` over a padded batch (branch-free lane loop).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &Batch<T, D>,
+    padded: usize,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) {
     let va: [T; D] = p.vel[a].into();
     let rho_a = p.rho[a];
     let inv_rho_a = derived.inv_rho[a];
     let pa = p.press[a];
-    let mut count = T::zero();
     for c in 0..padded / LANES {
         for l in 0..LANES {
             let i = c * LANES + l;
@@ -216,40 +250,56 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
                 v_ab[k] = va[k] - batch.v[k][i];
                 vr += v_ab[k] * batch.r[k][i];
             }
-            let (rho_b, inv_rho_b, m_b, mask) =
-                (batch.rho[i], batch.inv_rho[i], batch.mass[i], batch.mask[i]);
+            let inv_rho_b = batch.inv_rho[i];
+            let m_b = batch.mass[i];
             let mfb = m_b * fac * inv_rho_b;
-            let cont = mfb * vr * rho_a;
-            if fluid_a {
-                let inv_r2_eta2 = T::one() / (r2 + env.eta2);
-                let pair = Pair {
-                    r2,
-                    vr,
-                    fac,
-                    rho_a,
-                    rho_b,
-                    inv_rho_b,
-                    inv_r2_eta2,
-                    m_b,
-                    b_is_boundary: mask == T::zero(),
-                };
-                let (c_r, c_v) = visc.coefficients(&pair, env);
-                let c_r = c_r - mfb * (pa + batch.press[i]) * inv_rho_a;
-                for k in 0..D {
-                    sums.acc[k][l] += c_r * batch.r[k][i] + c_v * v_ab[k];
-                }
-                let z_ab = batch.r[D - 1][i];
-                sums.drho[l] += cont + mask * diff.drho(&pair, z_ab, env);
-                sums.vmax[l] = sums.vmax[l].max(vr * inv_r2_eta2);
-            } else {
-                // Boundary particle: continuity from fluid neighbours only.
-                sums.drho[l] += mask * cont;
+            let inv_r2_eta2 = T::one() / (r2 + env.eta2);
+            let pair = Pair {
+                r2,
+                vr,
+                fac,
+                rho_a,
+                rho_b: batch.rho[i],
+                inv_rho_b,
+                inv_r2_eta2,
+                m_b,
+                fluid_b: batch.mask[i],
+            };
+            let (c_r, c_v) = visc.coefficients(&pair, env);
+            let c_r = c_r - mfb * (pa + batch.press[i]) * inv_rho_a;
+            for k in 0..D {
+                sums.acc[k][l] += c_r * batch.r[k][i] + c_v * v_ab[k];
             }
+            let z_ab = batch.r[D - 1][i];
+            sums.drho[l] += mfb * vr * rho_a + batch.mask[i] * diff.drho(&pair, z_ab, env);
+            sums.vmax[l] = sums.vmax[l].max(vr * inv_r2_eta2);
         }
     }
-    for i in 0..len {
-        count += if fluid_a { T::one() } else { batch.mask[i] };
+}
+
+/// Continuity of a boundary particle `a` from its fluid neighbours (DBC).
+#[inline(always)]
+fn boundary_pairs<T: Real, K: Kernel, const D: usize>(
+    batch: &Batch<T, D>,
+    padded: usize,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) {
+    let va: [T; D] = p.vel[a].into();
+    let rho_a = p.rho[a];
+    let _ = derived;
+    for c in 0..padded / LANES {
+        for l in 0..LANES {
+            let i = c * LANES + l;
+            let fac = kernel.grad_factor(batch.r2[i].sqrt());
+            let mut vr = T::zero();
+            for k in 0..D {
+                vr += (va[k] - batch.v[k][i]) * batch.r[k][i];
+            }
+            sums.drho[l] += batch.mask[i] * batch.mass[i] * fac * batch.inv_rho[i] * vr * rho_a;
+        }
     }
-    batch.len = 0;
-    count
 }

@@ -280,7 +280,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             .par_iter_mut()
             .zip(self.inv_rho.par_iter_mut())
             .zip(self.fluid_mask.par_iter_mut())
-            .zip(self.particles.rho.par_iter().zip(self.particles.kind.par_iter()))
+            .zip(
+                self.particles
+                    .rho
+                    .par_iter()
+                    .zip(self.particles.kind.par_iter()),
+            )
             .for_each(|(((p, ir), m), (&r, k))| {
                 *p = eos.pressure(r);
                 *ir = T::one() / r;
