@@ -38,3 +38,8 @@ pub mod wave;
 
 pub use error::ConfigError;
 pub use real::Real;
+
+/// The README's code examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
