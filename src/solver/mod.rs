@@ -2,7 +2,7 @@
 //!
 //! `Solver<D, K, V, I, F, T>`: dimension `D`, kernel `K`, viscosity `V`, integrator `I`,
 //! density diffusion `F`, scalar `T`. Every choice is resolved at compile time; the pair loop
-//! ([`interaction`]) is one fused, monomorphised function. Build one with [`SolverBuilder`];
+//! (`solver/interaction.rs`) is one fused, monomorphised function. Build one with [`SolverBuilder`];
 //! [`presets`] names the common combinations.
 //!
 //! Conventions: the last axis is vertical (y in 2D, z in 3D); gravity is a vector.
