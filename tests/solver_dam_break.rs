@@ -21,29 +21,16 @@
 use sphwave::Real;
 use sphwave::kernel::SmoothingLength;
 use sphwave::physics::{Artificial, Fourtakas, Tait};
+use sphwave::reference::{KOSHIZUKA_OKA_1996, MARTIN_MOYCE_1952};
 use sphwave::scene::Tank;
 use sphwave::solver::SolverBuilder;
 use sphwave::solver::presets::DualSphysics2d;
 use std::time::Instant;
 
-/// Martin & Moyce (1952), a = 2.25 in, (T, Z), the points with T <= 3.
-const MARTIN_MOYCE: [(f64, f64); 4] = [
-    (0.832, 1.217),
-    (1.219, 1.474),
-    (1.997, 2.292),
-    (2.547, 2.995),
-];
-/// Koshizuka & Oka (1996), (T, Z), the points with T <= 3.
-const KOSHIZUKA_OKA: [(f64, f64); 8] = [
-    (0.0, 1.000),
-    (0.381, 1.111),
-    (0.769, 1.252),
-    (1.153, 1.505),
-    (1.537, 1.892),
-    (1.935, 2.241),
-    (2.323, 2.615),
-    (2.719, 3.003),
-];
+/// The data points with T <= 3 (the comparison window) of a dataset.
+fn upto_t3(data: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    data.iter().copied().filter(|&(t, _)| t <= 3.0).collect()
+}
 
 const A: f64 = 0.1;
 const A_OVER_DP: f64 = 20.0;
@@ -171,8 +158,8 @@ fn check<T: Real>() -> [f64; 4] {
         t_wall.is_some_and(|t| t < 4.0),
         "front never reached the wall"
     );
-    let (mm_max, mm_rms) = compare("Martin & Moyce", &r.front, &MARTIN_MOYCE);
-    let (ko_max, ko_rms) = compare("Koshizuka & Oka", &r.front, &KOSHIZUKA_OKA);
+    let (mm_max, mm_rms) = compare("Martin & Moyce", &r.front, &upto_t3(&MARTIN_MOYCE_1952));
+    let (ko_max, ko_rms) = compare("Koshizuka & Oka", &r.front, &upto_t3(&KOSHIZUKA_OKA_1996));
     [mm_max, mm_rms, ko_max, ko_rms]
 }
 
