@@ -90,7 +90,7 @@ fn main() {
         }
         if case.as_deref().is_none_or(|c| c == "dambreak3d") {
             let n = if steps > 0 { steps } else { 10 };
-            let (inner, fluid) = ([1.6, 0.67, 0.6], [0.4, 0.67, 0.3]);
+            let (inner, fluid) = ([1.0, 0.5, 0.5], [0.4, 0.5, 0.4]);
             match prec {
                 "f32" => run::<f32, 3>("dambreak3d", inner, fluid, 0.01, n, prec),
                 _ => run::<f64, 3>("dambreak3d", inner, fluid, 0.01, n, prec),
