@@ -239,42 +239,74 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     let rho_a = p.rho[a];
     let inv_rho_a = derived.inv_rho[a];
     let pa = p.press[a];
+    // Stage by stage over a chunk of LANES pairs, each stage a short loop over lane arrays
+    // (small, isomorphic bodies that the compiler vectorises), with lane-local sums.
+    let mut s_acc = sums.acc;
+    let mut s_drho = sums.drho;
+    let mut s_vmax = sums.vmax;
     for c in 0..padded / LANES {
+        let o = c * LANES;
+        let lane = |x: &[T; CAP]| -> [T; LANES] { std::array::from_fn(|l| x[o + l]) };
+        let r2 = lane(&batch.r2);
+        let rho_b = lane(&batch.rho);
+        let inv_rho_b = lane(&batch.inv_rho);
+        let m_b = lane(&batch.mass);
+        let p_b = lane(&batch.press);
+        let mask = lane(&batch.mask);
+        let r: [[T; LANES]; D] = std::array::from_fn(|k| lane(&batch.r[k]));
+        let mut v_ab = [[T::zero(); LANES]; D];
+        let mut vr = [T::zero(); LANES];
+        for k in 0..D {
+            for l in 0..LANES {
+                v_ab[k][l] = va[k] - batch.v[k][o + l];
+                vr[l] += v_ab[k][l] * r[k][l];
+            }
+        }
+        let mut fac = [T::zero(); LANES];
         for l in 0..LANES {
-            let i = c * LANES + l;
-            let r2 = batch.r2[i];
-            let fac = kernel.grad_factor(r2.sqrt());
-            let mut vr = T::zero();
-            let mut v_ab = [T::zero(); D];
-            for k in 0..D {
-                v_ab[k] = va[k] - batch.v[k][i];
-                vr += v_ab[k] * batch.r[k][i];
+            fac[l] = kernel.grad_factor(r2[l].sqrt());
+        }
+        let mut inv_r2_eta2 = [T::zero(); LANES];
+        let mut mfb = [T::zero(); LANES];
+        for l in 0..LANES {
+            inv_r2_eta2[l] = T::one() / (r2[l] + env.eta2);
+            mfb[l] = m_b[l] * fac[l] * inv_rho_b[l];
+        }
+        let pairs: [Pair<T>; LANES] = std::array::from_fn(|l| Pair {
+            r2: r2[l],
+            vr: vr[l],
+            fac: fac[l],
+            rho_a,
+            rho_b: rho_b[l],
+            inv_rho_b: inv_rho_b[l],
+            inv_r2_eta2: inv_r2_eta2[l],
+            m_b: m_b[l],
+            fluid_b: mask[l],
+        });
+        let mut c_r = [T::zero(); LANES];
+        let mut c_v = [T::zero(); LANES];
+        for l in 0..LANES {
+            let (x, y) = visc.coefficients(&pairs[l], env);
+            c_r[l] = x - mfb[l] * (pa + p_b[l]) * inv_rho_a;
+            c_v[l] = y;
+        }
+        for k in 0..D {
+            for l in 0..LANES {
+                s_acc[k][l] += c_r[l] * r[k][l] + c_v[l] * v_ab[k][l];
             }
-            let inv_rho_b = batch.inv_rho[i];
-            let m_b = batch.mass[i];
-            let mfb = m_b * fac * inv_rho_b;
-            let inv_r2_eta2 = T::one() / (r2 + env.eta2);
-            let pair = Pair {
-                r2,
-                vr,
-                fac,
-                rho_a,
-                rho_b: batch.rho[i],
-                inv_rho_b,
-                inv_r2_eta2,
-                m_b,
-                fluid_b: batch.mask[i],
-            };
-            let (c_r, c_v) = visc.coefficients(&pair, env);
-            let c_r = c_r - mfb * (pa + batch.press[i]) * inv_rho_a;
-            for k in 0..D {
-                sums.acc[k][l] += c_r * batch.r[k][i] + c_v * v_ab[k];
-            }
-            let z_ab = batch.r[D - 1][i];
-            sums.drho[l] += mfb * vr * rho_a + batch.mask[i] * diff.drho(&pair, z_ab, env);
-            sums.vmax[l] = sums.vmax[l].max(vr * inv_r2_eta2);
+        }
+        let mut dd = [T::zero(); LANES];
+        for l in 0..LANES {
+            dd[l] = diff.drho(&pairs[l], r[D - 1][l], env);
+        }
+        for l in 0..LANES {
+            s_drho[l] += mfb[l] * vr[l] * rho_a + mask[l] * dd[l];
+            s_vmax[l] = s_vmax[l].max(vr[l] * inv_r2_eta2[l]);
         }
     }
+    sums.acc = s_acc;
+    sums.drho = s_drho;
+    sums.vmax = s_vmax;
 }
 
 /// Continuity of a boundary particle `a` from its fluid neighbours (DBC).
