@@ -1,6 +1,6 @@
 //! Cell-linked list with a counting sort, optional periodic axes.
 //!
-//! Particles are binned into cells of edge `>= support radius`; a counting sort by cell gives
+//! Particles are binned into cells of edge `>= support radius` (half of it in 3D); a counting sort by cell gives
 //! the permutation [`CellList::order`] and the start of each cell's run, so a caller that
 //! reorders its particle arrays by `order` gets the neighbours of a cell contiguous in memory.
 //! A query visits the `3^D` cells around a point; on a periodic axis the neighbour cells wrap
@@ -10,6 +10,14 @@
 use crate::dim::Vector;
 use crate::error::ConfigError;
 use crate::real::Real;
+
+/// Cells per search radius along each axis in `D` dimensions: cells of edge
+/// `radius / split`, searched `split` cells either side. Two in 3D, where the candidates then
+/// cover `(5/6)^3 = 58 %` of the volume that cells of one radius would (measured 5-14 % faster
+/// on the 3D dam break); one in 1D and 2D, where the extra row bookkeeping ate the gain.
+const fn split(d: usize) -> usize {
+    if d >= 3 { 2 } else { 1 }
+}
 
 /// The extent of the grid along one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,9 +93,11 @@ impl<T: Real, const D: usize> CellList<T, D> {
                     "finite and > 0 (hi > lo)",
                 ));
             }
-            let n = ((len / rf).floor() as usize).max(1);
+            let cell = rf / split(D) as f64;
+            cell_size[k] = T::lit(cell);
+            let n = ((len / cell).floor() as usize).max(1);
             if ax.is_periodic() {
-                if n < 3 {
+                if n < 3 * split(D) {
                     return Err(ConfigError::out_of_range(
                         format!("axis[{k}] period"),
                         len,
@@ -253,12 +263,14 @@ impl<T: Real, const D: usize> CellList<T, D> {
         mut f: F,
     ) {
         let c = self.cell_coord(x);
-        // Rows: the 3^(D-1) offsets of axes 1..D; along axis 0 the cells cx-1..=cx+1 of a row
-        // are consecutive in the sort, so each row is one contiguous run of particles (two on a
-        // periodic axis 0 at the wrap).
+        // Rows: the (2 split + 1)^(D-1) offsets of axes 1..D; along axis 0 the cells
+        // cx-split..=cx+split of a row are consecutive in the sort, so each row is one
+        // contiguous run of particles (up to three on a periodic axis 0 at the wrap).
+        let span = 2 * split(D) + 1;
+        let reach = split(D) as isize;
         let mut rows = 1usize;
         for _ in 1..D {
-            rows *= 3;
+            rows *= span;
         }
         let n0 = self.ncell[0] as isize;
         'rows: for code in 0..rows {
@@ -266,8 +278,8 @@ impl<T: Real, const D: usize> CellList<T, D> {
             let mut nc = c;
             let mut shift = Vector::<T, D>::zeros();
             for k in 1..D {
-                let off = (rem % 3) as isize - 1;
-                rem /= 3;
+                let off = (rem % span) as isize - reach;
+                rem /= span;
                 let n = self.ncell[k] as isize;
                 let mut i = c[k] as isize + off;
                 if self.axes[k].is_periodic() {
@@ -284,27 +296,22 @@ impl<T: Real, const D: usize> CellList<T, D> {
                 nc[k] = i as usize;
             }
             let cx = c[0] as isize;
-            let (lo, hi) = (cx - 1, cx + 1);
+            let (lo, hi) = (cx - reach, cx + reach);
+            let (a, b) = (lo.max(0) as usize, hi.min(n0 - 1) as usize);
+            self.scan_cells(positions, x, &mut nc, a, b, &shift, &mut f);
             if self.axes[0].is_periodic() {
-                // Main piece clamped to the grid, plus the wrapped cell with its shift.
-                let (a, b) = (lo.max(0), hi.min(n0 - 1));
-                self.scan_cells(
-                    positions, x, &mut nc, a as usize, b as usize, &shift, &mut f,
-                );
+                // The wrapped cells, with the period as shift (n0 >= 3 split: no overlap).
                 if lo < 0 {
                     let mut s = shift;
                     s[0] = self.period[0];
-                    let w = (n0 - 1) as usize;
-                    self.scan_cells(positions, x, &mut nc, w, w, &s, &mut f);
+                    let (wa, wb) = ((lo + n0) as usize, (n0 - 1) as usize);
+                    self.scan_cells(positions, x, &mut nc, wa, wb, &s, &mut f);
                 }
                 if hi >= n0 {
                     let mut s = shift;
                     s[0] = -self.period[0];
-                    self.scan_cells(positions, x, &mut nc, 0, 0, &s, &mut f);
+                    self.scan_cells(positions, x, &mut nc, 0, (hi - n0) as usize, &s, &mut f);
                 }
-            } else {
-                let (a, b) = (lo.max(0) as usize, hi.min(n0 - 1) as usize);
-                self.scan_cells(positions, x, &mut nc, a, b, &shift, &mut f);
             }
         }
     }
