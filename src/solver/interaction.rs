@@ -171,7 +171,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
 /// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
 /// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
 #[allow(clippy::too_many_arguments)]
-#[inline(always)]
+#[inline(never)]
 fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     batch: &mut Batch<T, D>,
     a: usize,
