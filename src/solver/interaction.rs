@@ -122,7 +122,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .zip(out.pairs.par_iter_mut())
         .enumerate()
         .for_each_init(
-            || Box::new(Batch::<T, D>::new()),
+            Batch::<T, D>::new,
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
                 let fluid_a = p.kind[a].is_fluid();
                 let mut sums = Sums::<T, D>::new();
