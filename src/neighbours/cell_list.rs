@@ -176,10 +176,12 @@ impl<T: Real, const D: usize> CellList<T, D> {
     fn cell_coord(&self, x: &Vector<T, D>) -> [usize; D] {
         let mut c = [0usize; D];
         for k in 0..D {
-            let s = ((x[k] - self.axes[k].lo()) * self.inv_cell[k]).floor();
-            let s = s.to_f64_lossless();
+            // floor by a saturating cast and a correction (NaN casts to 0): inlined, where
+            // `floor` is a library call on the baseline x86-64 target.
+            let s = ((x[k] - self.axes[k].lo()) * self.inv_cell[k]).to_f64_lossless();
             let n = self.ncell[k] as isize;
-            let i = if s.is_finite() { s as isize } else { 0 };
+            let t = s as isize;
+            let i = t - isize::from((t as f64) > s);
             c[k] = if self.axes[k].is_periodic() {
                 i.rem_euclid(n) as usize
             } else {

@@ -195,17 +195,23 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
         }
         batch.r2[i] = T::zero();
     }
+    // All per-particle slices cut to one length, so one check on b covers every load.
+    let n = p.pos.len();
+    let (vel, rho, mass, press) = (&p.vel[..n], &p.rho[..n], &p.mass[..n], &p.press[..n]);
+    let (inv_rho, mask) = (&derived.inv_rho[..n], &derived.fluid_mask[..n]);
+    let padded = padded.min(CAP);
     for i in 0..padded {
         let b = batch.idx[i];
-        let vb: &[T; D] = &p.vel[b].data.0[0];
+        assert!(b < n, "neighbour index out of range");
+        let vb: &[T; D] = &vel[b].data.0[0];
         for k in 0..D {
             batch.v[k][i] = vb[k];
         }
-        batch.rho[i] = p.rho[b];
-        batch.inv_rho[i] = derived.inv_rho[b];
-        batch.mass[i] = p.mass[b];
-        batch.press[i] = p.press[b];
-        batch.mask[i] = derived.fluid_mask[b];
+        batch.rho[i] = rho[b];
+        batch.inv_rho[i] = inv_rho[b];
+        batch.mass[i] = mass[b];
+        batch.press[i] = press[b];
+        batch.mask[i] = mask[b];
     }
     let mut count = T::zero();
     if fluid_a {
