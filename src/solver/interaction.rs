@@ -170,9 +170,84 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
 
 /// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
 /// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
+///
+/// Kept out of line (less register pressure in the scan). On x86-64 the body is also compiled
+/// with AVX2 and with AVX-512F enabled, and the widest the CPU supports is chosen at run time; the two versions compute
+/// bitwise the same results (the same IEEE operations per lane, no fused multiply-add).
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    fluid_a: bool,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) -> T {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe {
+                flush_avx512(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+            };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe {
+                flush_avx2(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+            };
+        }
+    }
+    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+}
+
+/// [`flush_body`] compiled with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx2")]
+fn flush_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    fluid_a: bool,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) -> T {
+    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+}
+
+/// [`flush_body`] compiled with AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx512f")]
+fn flush_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    fluid_a: bool,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) -> T {
+    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+}
+
+/// The body of [`flush`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
