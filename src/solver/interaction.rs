@@ -40,6 +40,17 @@ pub const LANES: usize = 8;
 /// more neighbours is processed in several batches.
 const CAP: usize = 128;
 
+/// When set, the pair loop uses the baseline code path even where AVX2/AVX-512 is available
+/// (see [`set_baseline_simd_only`]).
+static BASELINE_ONLY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Forces the pair loop onto the baseline (non-AVX) code path, or lets it choose the widest
+/// vector unit again. For tests that check the code paths give bitwise identical results, and
+/// for timing comparisons; it affects every solver in the process.
+pub fn set_baseline_simd_only(on: bool) {
+    BASELINE_ONLY.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// Output buffers of one interaction pass.
 pub(crate) struct Rates<'a, T: Real, const D: usize> {
     pub acc: &'a mut [Vector<T, D>],
@@ -189,7 +200,7 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     sums: &mut Sums<T, D>,
 ) -> T {
     #[cfg(target_arch = "x86_64")]
-    {
+    if !BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F, checked just above.
             return unsafe {

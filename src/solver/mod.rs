@@ -17,6 +17,8 @@
 mod builder;
 mod error;
 mod interaction;
+
+pub use interaction::set_baseline_simd_only;
 mod motion;
 pub mod presets;
 mod stats;
