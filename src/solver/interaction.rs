@@ -125,7 +125,6 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     derived: &Derived<'_, T>,
     out: Rates<'_, T, D>,
 ) {
-    let pos = &p.pos[..];
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -135,59 +134,160 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .for_each_init(
             Batch::<T, D>::new,
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
-                let fluid_a = p.kind[a].is_fluid();
-                let mut sums = Sums::<T, D>::new();
-                let mut count = T::zero();
-                batch.len = 0;
-                cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
-                    if b == a {
-                        return;
-                    }
-                    let i = batch.len;
-                    batch.idx[i] = b;
-                    for k in 0..D {
-                        batch.r[k][i] = r_ab[k];
-                    }
-                    batch.r2[i] = r2;
-                    batch.len += 1;
-                    if batch.len == CAP {
-                        count += flush(
-                            batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
-                        );
-                    }
-                });
-                if batch.len > 0 {
-                    count += flush(
-                        batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
-                    );
-                }
-                let mut acc = [T::zero(); D];
-                let mut drho = T::zero();
-                let mut vmax = T::zero();
-                for l in 0..LANES {
-                    for k in 0..D {
-                        acc[k] += sums.acc[k][l];
-                    }
-                    drho += sums.drho[l];
-                    vmax = vmax.max(sums.vmax[l]);
-                }
+                let (acc, drho, vmax, count) =
+                    particle(batch, a, kernel, visc, diff, env, cells, p, derived);
                 *acc_a = Vector::<T, D>::from(acc);
                 *drho_a = drho;
                 *vdt_a = vmax;
-                *np_a = count.to_f64_lossless() as u32;
+                *np_a = count;
             },
         );
 }
 
-/// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
-/// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
-///
-/// Kept out of line (less register pressure in the scan). On x86-64 the body is also compiled
-/// with AVX2 and with AVX-512F enabled, and the widest the CPU supports is chosen at run time; the two versions compute
-/// bitwise the same results (the same IEEE operations per lane, no fused multiply-add).
+/// The rates of particle `a`: (acceleration, density rate, time-step term, pair count).
+type ParticleRates<T, const D: usize> = ([T; D], T, T, u32);
+
+/// Scans the neighbours of particle `a` and evaluates its rates, on the widest vector unit the
+/// CPU offers (the whole per-particle body, scan included, is compiled three times: baseline,
+/// AVX2, AVX-512F; all give bitwise identical results).
 #[allow(clippy::too_many_arguments)]
-#[inline(never)]
-fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+#[inline(always)]
+fn particle<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    cells: &CellList<T, D>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+) -> ParticleRates<T, D> {
+    #[cfg(target_arch = "x86_64")]
+    if !BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe {
+                particle_avx512(batch, a, kernel, visc, diff, env, cells, p, derived)
+            };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { particle_avx2(batch, a, kernel, visc, diff, env, cells, p, derived) };
+        }
+    }
+    particle_body::<0, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+}
+
+/// [`particle_body`] compiled with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx2")]
+fn particle_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    cells: &CellList<T, D>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+) -> ParticleRates<T, D> {
+    particle_body::<1, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+}
+
+/// [`particle_body`] compiled with AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx512f")]
+fn particle_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    cells: &CellList<T, D>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+) -> ParticleRates<T, D> {
+    particle_body::<2, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+}
+
+/// The per-particle body: neighbour scan into the batch, flushes at the vector level `LEVEL`
+/// (0 baseline, 1 AVX2, 2 AVX-512F), lane sums added in a fixed order.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn particle_body<
+    const LEVEL: u8,
+    T: Real,
+    K: Kernel,
+    V: Viscosity,
+    F: DensityDiffusion,
+    const D: usize,
+>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    cells: &CellList<T, D>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+) -> ParticleRates<T, D> {
+    let pos = &p.pos[..];
+    let fluid_a = p.kind[a].is_fluid();
+    let mut sums = Sums::<T, D>::new();
+    let mut count = T::zero();
+    batch.len = 0;
+    cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
+        if b == a {
+            return;
+        }
+        let i = batch.len;
+        batch.idx[i] = b;
+        for k in 0..D {
+            batch.r[k][i] = r_ab[k];
+        }
+        batch.r2[i] = r2;
+        batch.len += 1;
+        if batch.len == CAP {
+            count += flush_at::<LEVEL, T, K, V, F, D>(
+                batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
+            );
+        }
+    });
+    if batch.len > 0 {
+        count += flush_at::<LEVEL, T, K, V, F, D>(
+            batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
+        );
+    }
+    let mut acc = [T::zero(); D];
+    let mut drho = T::zero();
+    let mut vmax = T::zero();
+    for l in 0..LANES {
+        for k in 0..D {
+            acc[k] += sums.acc[k][l];
+        }
+        drho += sums.drho[l];
+        vmax = vmax.max(sums.vmax[l]);
+    }
+    (acc, drho, vmax, count.to_f64_lossless() as u32)
+}
+
+/// The flush of vector level `LEVEL` (see [`particle_body`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn flush_at<
+    const LEVEL: u8,
+    T: Real,
+    K: Kernel,
+    V: Viscosity,
+    F: DensityDiffusion,
+    const D: usize,
+>(
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
@@ -200,20 +300,38 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     sums: &mut Sums<T, D>,
 ) -> T {
     #[cfg(target_arch = "x86_64")]
-    if !BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
+    {
+        if LEVEL == 2 {
+            // SAFETY: LEVEL 2 is only reached from `particle_avx512`, after detection.
             return unsafe {
                 flush_avx512(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
             };
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
+        if LEVEL == 1 {
+            // SAFETY: LEVEL 1 is only reached from `particle_avx2`, after detection.
             return unsafe {
                 flush_avx2(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
             };
         }
     }
+    flush_baseline(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+}
+
+/// [`flush_body`] on the baseline target, out of line (less register pressure in the scan).
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn flush_baseline<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    batch: &mut Batch<T, D>,
+    a: usize,
+    fluid_a: bool,
+    kernel: &KernelContext<T, K, D>,
+    visc: &V,
+    diff: &F,
+    env: &PairEnv<T>,
+    p: &Particles<T, D>,
+    derived: &Derived<'_, T>,
+    sums: &mut Sums<T, D>,
+) -> T {
     flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
 }
 
@@ -221,6 +339,7 @@ fn flush<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
 #[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx2")]
+#[inline(never)]
 fn flush_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     batch: &mut Batch<T, D>,
     a: usize,
@@ -240,6 +359,7 @@ fn flush_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: us
 #[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f")]
+#[inline(never)]
 fn flush_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
     batch: &mut Batch<T, D>,
     a: usize,
@@ -255,7 +375,8 @@ fn flush_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: 
     flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
 }
 
-/// The body of [`flush`].
+/// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
+/// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
