@@ -1,4 +1,5 @@
-//! Prints the convergence tables of the SPH operators for every kernel in 2D and 3D:
+//! Prints the convergence tables of the SPH operators for every kernel in 1D, 2D and 3D
+//! (1D with the 2D h/dp):
 //! `cargo run --release --example convergence` (tables are CSV, one per case).
 use sphwave::convergence::{
     LatticeKind, LevelErrors, RECOMMENDED_H_OVER_DP_2D, RECOMMENDED_H_OVER_DP_3D, StudyConfig,
@@ -84,6 +85,10 @@ fn main() {
         eval_half_width: 0.05,
         lattice: LatticeKind::Regular,
     };
+    run::<WendlandC2, 1>(c2(RECOMMENDED_H_OVER_DP_2D[0]));
+    run::<WendlandC4, 1>(c2(RECOMMENDED_H_OVER_DP_2D[1]));
+    run::<CubicSpline, 1>(c2(RECOMMENDED_H_OVER_DP_2D[2]));
+    run::<QuinticSpline, 1>(c2(RECOMMENDED_H_OVER_DP_2D[3]));
     run::<WendlandC2, 2>(c2(RECOMMENDED_H_OVER_DP_2D[0]));
     run::<WendlandC4, 2>(c2(RECOMMENDED_H_OVER_DP_2D[1]));
     run::<CubicSpline, 2>(c2(RECOMMENDED_H_OVER_DP_2D[2]));
