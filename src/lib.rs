@@ -29,6 +29,7 @@ pub mod neighbours;
 pub mod operators;
 pub mod particles;
 pub mod physics;
+pub mod probe;
 pub mod real;
 pub mod reference;
 pub mod scene;

@@ -188,6 +188,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         &self.drho
     }
 
+    /// The free-surface elevation (m) at `gauge` for the current state (see
+    /// [`crate::probe::SurfaceGauge::measure`]); rebuilds the neighbour grid on the current
+    /// positions (no re-sort, no allocation).
+    pub fn surface_elevation(&mut self, gauge: &crate::probe::SurfaceGauge<D>) -> Option<f64> {
+        self.cells.build(&self.particles.pos);
+        gauge.measure(&self.particles, &self.kernel, &self.cells)
+    }
+
     /// Computes pressures and rates at the current state without advancing (re-sorts).
     pub fn evaluate_rates(&mut self) -> Result<(), SimulationError> {
         self.compute_rates(true)
