@@ -1,6 +1,6 @@
 //! Building a [`Solver`]: parameters, validation, buffers.
 
-use super::{Motion, RunStats, Solver};
+use super::{DampingZone, Motion, RunStats, Solver};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::integrator::Integrator;
@@ -44,6 +44,7 @@ pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
     dt_min: f64,
     density_band: (f64, f64),
     motions: Vec<Box<dyn Motion<D>>>,
+    damping: Vec<DampingZone>,
     _k: std::marker::PhantomData<K>,
 }
 
@@ -72,6 +73,7 @@ impl<
             dt_min: 0.0,
             density_band: (700.0, 1300.0),
             motions: Vec::new(),
+            damping: Vec::new(),
             _k: std::marker::PhantomData,
         }
     }
@@ -118,6 +120,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Registers a motion; particles whose `motion` field holds its index (0, 1, ...) follow it.
     pub fn motion(mut self, m: Box<dyn Motion<D>>) -> Self {
         self.motions.push(m);
+        self
+    }
+
+    /// Adds a damping zone along the first axis (seed eq. 4.4).
+    pub fn damping(mut self, zone: DampingZone) -> Self {
+        self.damping.push(zone);
         self
     }
 
@@ -254,6 +262,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             visc_dt: vec![T::zero(); n],
             pairs: vec![0; n],
             motions: self.motions,
+            damping: self.damping,
             cfl: self.cfl,
             dt_min: self.dt_min,
             density_band: (T::lit(lo), T::lit(hi)),

@@ -15,6 +15,7 @@
 //! particles gives wrong answers, and a run that stops says so.
 
 mod builder;
+mod damping;
 mod error;
 mod interaction;
 
@@ -24,6 +25,7 @@ pub mod presets;
 mod stats;
 
 pub use builder::SolverBuilder;
+pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
 pub use motion::{Motion, Translation};
 pub use stats::RunStats;
@@ -66,6 +68,7 @@ pub struct Solver<
     visc_dt: Vec<T>,
     pairs: Vec<u32>,
     motions: Vec<Box<dyn Motion<D>>>,
+    damping: Vec<DampingZone>,
     cfl: f64,
     dt_min: f64,
     density_band: (T, T),
@@ -97,6 +100,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 dt_min: self.dt_min,
             });
         }
+        self.apply_damping(dt);
         self.wrap_periodic();
         self.time += dt;
         self.stats.steps += 1;
@@ -199,6 +203,28 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Computes pressures and rates at the current state without advancing (re-sorts).
     pub fn evaluate_rates(&mut self) -> Result<(), SimulationError> {
         self.compute_rates(true)
+    }
+
+    /// Relaxes fluid velocities inside the damping zones after a step of `dt` (s).
+    fn apply_damping(&mut self, dt: f64) {
+        if self.damping.is_empty() {
+            return;
+        }
+        let zones = &self.damping;
+        let p = &mut self.particles;
+        p.vel
+            .par_iter_mut()
+            .zip(p.pos.par_iter())
+            .zip(p.kind.par_iter())
+            .for_each(|((v, x), k)| {
+                if k.is_fluid() {
+                    let x0 = x[0].to_f64_lossless();
+                    let f: f64 = zones.iter().map(|z| z.factor(x0, dt)).product();
+                    if f != 1.0 {
+                        *v *= T::lit(f);
+                    }
+                }
+            });
     }
 
     fn wrap_periodic(&mut self) {
