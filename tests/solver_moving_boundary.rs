@@ -160,3 +160,29 @@ fn series_driven_piston() {
         }
     }
 }
+
+/// Flap kinematics: the rotation keeps distances to the hinge, its velocity matches a central
+/// difference of the position (O(dt^2)), and is perpendicular to the hinge arm.
+#[test]
+fn rotation_about_a_hinge() {
+    use sphwave::solver::{Motion, Rotation};
+    let th = |t: f64| 0.1 * (W * t).sin();
+    let rate = |t: f64| 0.1 * W * (W * t).cos();
+    let m = Rotation::new(0.0, -0.3, th, rate);
+    let x0 = Vector::<f64, 3>::new(-0.01, 0.05, 0.2);
+    let hinge = Vector::<f64, 3>::new(0.0, 0.05, -0.3);
+    for &t in &[0.0, 0.1, 0.37, 0.8] {
+        let x = Motion::<3>::position(&m, &x0, t);
+        assert!(((x - hinge).norm() - (x0 - hinge).norm()).abs() < 1e-14);
+        assert_eq!(x[1], x0[1]);
+        let e = 1e-6;
+        let fd = (Motion::<3>::position(&m, &x0, t + e) - Motion::<3>::position(&m, &x0, t - e))
+            / (2.0 * e);
+        let v = Motion::<3>::velocity(&m, &x0, t);
+        assert!((v - fd).norm() < 1e-8, "t = {t}: {v:?} vs {fd:?}");
+        assert!(v.dot(&(x - hinge)).abs() < 1e-12);
+    }
+    // Angle zero: the particle is at its reference position.
+    let x = Motion::<2>::position(&m, &Vector::<f64, 2>::new(-0.01, 0.2), 0.0);
+    assert!((x - Vector::<f64, 2>::new(-0.01, 0.2)).norm() < 1e-15);
+}

@@ -27,7 +27,7 @@ mod stats;
 pub use builder::SolverBuilder;
 pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
-pub use motion::{Motion, SeriesTranslation, Translation};
+pub use motion::{Motion, Rotation, SeriesTranslation, Translation};
 pub use stats::RunStats;
 
 use crate::dim::Vector;

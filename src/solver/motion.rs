@@ -95,3 +95,52 @@ impl<const D: usize> Motion<D> for SeriesTranslation {
         v
     }
 }
+
+/// A rotation in the vertical plane of the first and last axes (x-z) about a hinge, for flap
+/// wavemakers: `angle(t)` (rad, counter-clockwise with x to the right and z up, so a positive
+/// angle turns +x towards +z) and its rate `rate(t)` (rad/s). In 3D the hinge is the line
+/// through `hinge` along the middle axis.
+///
+/// Position `x = hinge + R(angle) (x_ref - hinge)`, velocity `rate * e_y x (x - hinge)`
+/// restricted to the x-z plane: `(-rate (z - z_h), rate (x - x_h))`.
+pub struct Rotation<FA, FR> {
+    hinge_x: f64,
+    hinge_z: f64,
+    angle: FA,
+    rate: FR,
+}
+
+impl<FA, FR> Rotation<FA, FR> {
+    /// About the hinge at horizontal position `hinge_x` (m) and height `hinge_z` (m).
+    pub fn new(hinge_x: f64, hinge_z: f64, angle: FA, rate: FR) -> Self {
+        Self {
+            hinge_x,
+            hinge_z,
+            angle,
+            rate,
+        }
+    }
+}
+
+impl<const D: usize, FA, FR> Motion<D> for Rotation<FA, FR>
+where
+    FA: Fn(f64) -> f64 + Send + Sync,
+    FR: Fn(f64) -> f64 + Send + Sync,
+{
+    fn position(&self, x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D> {
+        let (s, c) = (self.angle)(t).sin_cos();
+        let (dx, dz) = (x_ref[0] - self.hinge_x, x_ref[D - 1] - self.hinge_z);
+        let mut x = *x_ref;
+        x[0] = self.hinge_x + c * dx - s * dz;
+        x[D - 1] = self.hinge_z + s * dx + c * dz;
+        x
+    }
+    fn velocity(&self, x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D> {
+        let x = Motion::<D>::position(self, x_ref, t);
+        let w = (self.rate)(t);
+        let mut v = Vector::<f64, D>::zeros();
+        v[0] = -w * (x[D - 1] - self.hinge_z);
+        v[D - 1] = w * (x[0] - self.hinge_x);
+        v
+    }
+}
