@@ -114,9 +114,8 @@ impl Default for Laminar {
 impl Viscosity for Laminar {
     const NAME: &'static str = "laminar";
     #[inline(always)]
-    fn coefficients<T: Real>(&self, p: &Pair<T>, env: &PairEnv<T>) -> (T, T) {
+    fn coefficients<T: Real>(&self, p: &Pair<T>, _env: &PairEnv<T>) -> (T, T) {
         let rdw = p.r2 * p.fac; // r_ab . grad W_ab
-        let _ = env;
         let c = p.m_b * T::lit(4.0 * self.nu) * rdw * p.inv_r2_eta2 / (p.rho_a + p.rho_b);
         (T::zero(), c)
     }

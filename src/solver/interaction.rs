@@ -113,6 +113,17 @@ impl<T: Real, const D: usize> Batch<T, D> {
     }
 }
 
+/// Everything a pass reads, shared by all particles.
+struct Ctx<'a, T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize> {
+    kernel: &'a KernelContext<T, K, D>,
+    visc: &'a V,
+    diff: &'a F,
+    env: &'a PairEnv<T>,
+    cells: &'a CellList<T, D>,
+    p: &'a Particles<T, D>,
+    derived: &'a Derived<'a, T>,
+}
+
 /// Runs one interaction pass over all particles.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
@@ -125,6 +136,15 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     derived: &Derived<'_, T>,
     out: Rates<'_, T, D>,
 ) {
+    let c = Ctx {
+        kernel,
+        visc,
+        diff,
+        env,
+        cells,
+        p,
+        derived,
+    };
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -134,8 +154,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .for_each_init(
             Batch::<T, D>::new,
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
-                let (acc, drho, vmax, count) =
-                    particle(batch, a, kernel, visc, diff, env, cells, p, derived);
+                let (acc, drho, vmax, count) = particle(&c, batch, a);
                 *acc_a = Vector::<T, D>::from(acc);
                 *drho_a = drho;
                 *vdt_a = vmax;
@@ -150,74 +169,50 @@ type ParticleRates<T, const D: usize> = ([T; D], T, T, u32);
 /// Scans the neighbours of particle `a` and evaluates its rates, on the widest vector unit the
 /// CPU offers (the whole per-particle body, scan included, is compiled three times: baseline,
 /// AVX2, AVX-512F; all give bitwise identical results).
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn particle<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    cells: &CellList<T, D>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
 ) -> ParticleRates<T, D> {
     #[cfg(target_arch = "x86_64")]
     if !BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe {
-                particle_avx512(batch, a, kernel, visc, diff, env, cells, p, derived)
-            };
+            return unsafe { particle_avx512(c, batch, a) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { particle_avx2(batch, a, kernel, visc, diff, env, cells, p, derived) };
+            return unsafe { particle_avx2(c, batch, a) };
         }
     }
-    particle_body::<0, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+    particle_body::<0, T, K, V, F, D>(c, batch, a)
 }
 
 /// [`particle_body`] compiled with AVX2.
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx2")]
 fn particle_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    cells: &CellList<T, D>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
 ) -> ParticleRates<T, D> {
-    particle_body::<1, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+    particle_body::<1, T, K, V, F, D>(c, batch, a)
 }
 
 /// [`particle_body`] compiled with AVX-512F.
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f")]
 fn particle_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    cells: &CellList<T, D>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
 ) -> ParticleRates<T, D> {
-    particle_body::<2, T, K, V, F, D>(batch, a, kernel, visc, diff, env, cells, p, derived)
+    particle_body::<2, T, K, V, F, D>(c, batch, a)
 }
 
 /// The per-particle body: neighbour scan into the batch, flushes at the vector level `LEVEL`
 /// (0 baseline, 1 AVX2, 2 AVX-512F), lane sums added in a fixed order.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn particle_body<
     const LEVEL: u8,
@@ -227,22 +222,16 @@ fn particle_body<
     F: DensityDiffusion,
     const D: usize,
 >(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    cells: &CellList<T, D>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
 ) -> ParticleRates<T, D> {
-    let pos = &p.pos[..];
-    let fluid_a = p.kind[a].is_fluid();
+    let pos = &c.p.pos[..];
+    let fluid_a = c.p.kind[a].is_fluid();
     let mut sums = Sums::<T, D>::new();
     let mut count = T::zero();
     batch.len = 0;
-    cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
+    c.cells.for_each_neighbour_raw(pos, &pos[a], |b, r_ab, r2| {
         if b == a {
             return;
         }
@@ -254,15 +243,11 @@ fn particle_body<
         batch.r2[i] = r2;
         batch.len += 1;
         if batch.len == CAP {
-            count += flush_at::<LEVEL, T, K, V, F, D>(
-                batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
-            );
+            count += flush_at::<LEVEL, T, K, V, F, D>(c, batch, a, fluid_a, &mut sums);
         }
     });
     if batch.len > 0 {
-        count += flush_at::<LEVEL, T, K, V, F, D>(
-            batch, a, fluid_a, kernel, visc, diff, env, p, derived, &mut sums,
-        );
+        count += flush_at::<LEVEL, T, K, V, F, D>(c, batch, a, fluid_a, &mut sums);
     }
     let mut acc = [T::zero(); D];
     let mut drho = T::zero();
@@ -278,7 +263,6 @@ fn particle_body<
 }
 
 /// The flush of vector level `LEVEL` (see [`particle_body`]).
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn flush_at<
     const LEVEL: u8,
@@ -288,107 +272,74 @@ fn flush_at<
     F: DensityDiffusion,
     const D: usize,
 >(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) -> T {
     #[cfg(target_arch = "x86_64")]
     {
         if LEVEL == 2 {
             // SAFETY: LEVEL 2 is only reached from `particle_avx512`, after detection.
-            return unsafe {
-                flush_avx512(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
-            };
+            return unsafe { flush_avx512(c, batch, a, fluid_a, sums) };
         }
         if LEVEL == 1 {
             // SAFETY: LEVEL 1 is only reached from `particle_avx2`, after detection.
-            return unsafe {
-                flush_avx2(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
-            };
+            return unsafe { flush_avx2(c, batch, a, fluid_a, sums) };
         }
     }
-    flush_baseline(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+    flush_baseline(c, batch, a, fluid_a, sums)
 }
 
 /// [`flush_body`] on the baseline target, out of line (less register pressure in the scan).
-#[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn flush_baseline<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) -> T {
-    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+    flush_body(c, batch, a, fluid_a, sums)
 }
 
 /// [`flush_body`] compiled with AVX2.
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
 fn flush_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) -> T {
-    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+    flush_body(c, batch, a, fluid_a, sums)
 }
 
 /// [`flush_body`] compiled with AVX-512F.
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f")]
 #[inline(never)]
 fn flush_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) -> T {
-    flush_body(batch, a, fluid_a, kernel, visc, diff, env, p, derived, sums)
+    flush_body(c, batch, a, fluid_a, sums)
 }
 
 /// Gathers the batch's neighbour data, pads it to whole lanes with null pairs, evaluates the
 /// pair terms into `sums` and empties the batch. Returns the number of interacting pairs.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &mut Batch<T, D>,
     a: usize,
     fluid_a: bool,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) -> T {
     let len = batch.len;
@@ -403,6 +354,7 @@ fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: us
         batch.r2[i] = T::zero();
     }
     // All per-particle slices cut to one length, so one check on b covers every load.
+    let (p, derived) = (c.p, c.derived);
     let n = p.pos.len();
     let (vel, rho, mass, press) = (&p.vel[..n], &p.rho[..n], &p.mass[..n], &p.press[..n]);
     let (inv_rho, mask) = (&derived.inv_rho[..n], &derived.fluid_mask[..n]);
@@ -422,9 +374,9 @@ fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: us
     }
     let mut count = T::zero();
     if fluid_a {
-        fluid_pairs(batch, padded, a, kernel, visc, diff, env, p, derived, sums);
+        fluid_pairs(c, batch, padded, a, sums);
     } else {
-        boundary_pairs(batch, padded, a, kernel, p, derived, sums);
+        boundary_pairs(c, batch, padded, a, sums);
     }
     for i in 0..len {
         count += if fluid_a { T::one() } else { batch.mask[i] };
@@ -434,31 +386,26 @@ fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: us
 }
 
 /// Pair terms of a fluid particle `a` over a padded batch (branch-free lane loop).
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &Batch<T, D>,
     padded: usize,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    visc: &V,
-    diff: &F,
-    env: &PairEnv<T>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) {
+    let (kernel, visc, diff, env, p) = (c.kernel, c.visc, c.diff, c.env, c.p);
     let va: [T; D] = p.vel[a].into();
     let rho_a = p.rho[a];
-    let inv_rho_a = derived.inv_rho[a];
+    let inv_rho_a = c.derived.inv_rho[a];
     let pa = p.press[a];
     // Stage by stage over a chunk of LANES pairs, each stage a short loop over lane arrays
     // (small, isomorphic bodies that the compiler vectorises), with lane-local sums.
     let mut s_acc = sums.acc;
     let mut s_drho = sums.drho;
     let mut s_vmax = sums.vmax;
-    for c in 0..padded / LANES {
-        let o = c * LANES;
+    for chunk in 0..padded / LANES {
+        let o = chunk * LANES;
         let lane = |x: &[T; CAP]| -> [T; LANES] { std::array::from_fn(|l| x[o + l]) };
         let r2 = lane(&batch.r2);
         let rho_b = lane(&batch.rho);
@@ -524,21 +471,19 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
 
 /// Continuity of a boundary particle `a` from its fluid neighbours (DBC).
 #[inline(always)]
-fn boundary_pairs<T: Real, K: Kernel, const D: usize>(
+fn boundary_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
     batch: &Batch<T, D>,
     padded: usize,
     a: usize,
-    kernel: &KernelContext<T, K, D>,
-    p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
     sums: &mut Sums<T, D>,
 ) {
+    let (kernel, p) = (c.kernel, c.p);
     let va: [T; D] = p.vel[a].into();
     let rho_a = p.rho[a];
-    let _ = derived;
-    for c in 0..padded / LANES {
+    for chunk in 0..padded / LANES {
         for l in 0..LANES {
-            let i = c * LANES + l;
+            let i = chunk * LANES + l;
             let fac = kernel.grad_factor(batch.r2[i].sqrt());
             let mut vr = T::zero();
             for k in 0..D {
