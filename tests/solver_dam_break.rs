@@ -163,11 +163,12 @@ fn check<T: Real>() -> [f64; 4] {
     [mm_max, mm_rms, ko_max, ko_rms]
 }
 
-#[test]
-fn dam_break_front_f64() {
-    let [mm_max, mm_rms, ko_max, ko_rms] = check::<f64>();
-    // Measured at a/dp = 20: Martin & Moyce max 9.2 %, rms 6.9 %; Koshizuka & Oka max 11.7 %
-    // (at T = 2.72, the simulated front ahead), rms 5.6 %. Bounds: those plus about 3 points.
+/// Asserts the front errors. Measured at a/dp = 20 in f64: Martin & Moyce max 9.2 %, rms
+/// 6.9 %; Koshizuka & Oka max 11.7 % (at T = 2.72, the simulated front ahead), rms 5.6 %.
+/// Bounds: those plus about 3 points. f32 reproduces the f64 errors to 0.1 % (far less than the
+/// data scatter), so the same bounds apply.
+fn assert_front<T: Real>() {
+    let [mm_max, mm_rms, ko_max, ko_rms] = check::<T>();
     assert!(
         mm_max < MM_MAX && mm_rms < MM_RMS,
         "Martin & Moyce: {mm_max} / {mm_rms}"
@@ -179,16 +180,11 @@ fn dam_break_front_f64() {
 }
 
 #[test]
+fn dam_break_front_f64() {
+    assert_front::<f64>();
+}
+
+#[test]
 fn dam_break_front_f32() {
-    let [mm_max, mm_rms, ko_max, ko_rms] = check::<f32>();
-    // Measured: the f64 errors to 0.1 % (the two precisions differ far less than the data
-    // scatter), so the same bounds.
-    assert!(
-        mm_max < MM_MAX && mm_rms < MM_RMS,
-        "Martin & Moyce: {mm_max} / {mm_rms}"
-    );
-    assert!(
-        ko_max < KO_MAX && ko_rms < KO_RMS,
-        "Koshizuka & Oka: {ko_max} / {ko_rms}"
-    );
+    assert_front::<f32>();
 }
