@@ -61,6 +61,14 @@ pub struct Particles<T: Real, const D: usize> {
     pub vel_saved: Vec<Vector<T, D>>,
     /// Integrator state: saved densities (kg/m^3).
     pub rho_saved: Vec<T>,
+    /// mDBC boundary normal (m): the vector from a boundary particle to its ghost node, i.e.
+    /// twice the vector to the nearest point of the boundary interface (English et al. 2022,
+    /// Comput. Part. Mech. 9; DualSPHysics `boundnormal`). Zero for fluid particles and for
+    /// boundary particles without a ghost node. Set by the scene builders
+    /// ([`crate::scene::assign_normals`]).
+    pub normal: Vec<Vector<T, D>>,
+    /// The normal at the reference position (m), carried by a prescribed motion.
+    pub normal_ref: Vec<Vector<T, D>>,
 }
 
 /// Scratch buffers for [`Particles::permute`], kept by the solver so re-sorting does not
@@ -112,6 +120,8 @@ impl<T: Real, const D: usize> Particles<T, D> {
             pos_saved: Vec::new(),
             vel_saved: Vec::new(),
             rho_saved: Vec::new(),
+            normal: Vec::new(),
+            normal_ref: Vec::new(),
         }
     }
 
@@ -146,6 +156,8 @@ impl<T: Real, const D: usize> Particles<T, D> {
         self.pos_saved.push(pos);
         self.vel_saved.push(vel);
         self.rho_saved.push(rho);
+        self.normal.push(Vector::<T, D>::zeros());
+        self.normal_ref.push(Vector::<T, D>::zeros());
     }
 
     /// Number of fluid particles.
@@ -160,6 +172,8 @@ impl<T: Real, const D: usize> Particles<T, D> {
         gather(&mut self.pos_ref, &mut s.vec, order);
         gather(&mut self.pos_saved, &mut s.vec, order);
         gather(&mut self.vel_saved, &mut s.vec, order);
+        gather(&mut self.normal, &mut s.vec, order);
+        gather(&mut self.normal_ref, &mut s.vec, order);
         gather(&mut self.rho, &mut s.scalar, order);
         gather(&mut self.press, &mut s.scalar, order);
         gather(&mut self.mass, &mut s.scalar, order);

@@ -42,9 +42,9 @@
 
 use sphwave::particles::ParticleKind;
 use sphwave::physics::{Laminar, MolteniColagrossi, Tait};
-use sphwave::scene::{Tank, add_block};
-use sphwave::solver::SolverBuilder;
+use sphwave::scene::{ConvexRegion, HalfSpace, Tank, add_block, assign_normals};
 use sphwave::solver::presets::LaminarFlow;
+use sphwave::solver::{BoundaryMethod, Slip, SolverBuilder};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -88,7 +88,7 @@ struct Outcome {
     wall_s: f64,
 }
 
-fn run(n: usize) -> Outcome {
+fn run(n: usize, boundary: BoundaryMethod) -> Outcome {
     let dp = L / n as f64;
     let h = H_OVER_DP * dp;
     let support = 2.0 * h;
@@ -113,7 +113,13 @@ fn run(n: usize) -> Outcome {
     )
     .unwrap();
     assert_eq!(lid, nx * layers as usize);
+    // Normals for both walls (the tank set the bed's; the lid came from add_block).
+    let gap = ConvexRegion::new()
+        .with(HalfSpace::new([0.0, -1.0], 0.0).unwrap())
+        .with(HalfSpace::new([0.0, 1.0], L).unwrap());
+    assign_normals(&mut particles, &gap, layers * dp);
     let mut solver: LaminarFlow<2> = SolverBuilder::new(particles, h, eos, domain)
+        .boundary(boundary)
         .gravity([F, 0.0])
         .viscosity(Laminar::new(NU).unwrap())
         .diffusion(MolteniColagrossi::new(0.1).unwrap())
@@ -172,7 +178,7 @@ fn poiseuille_start_up_profile_converges_to_series_solution() {
     );
     let mut rows = Vec::new();
     for n in [20, 30, 40, 60] {
-        let o = run(n);
+        let o = run(n, BoundaryMethod::Dbc);
         println!(
             "N = {:2} ({} particles, {} steps, {:.2} s):",
             o.n, o.particles, o.steps, o.wall_s
@@ -231,4 +237,43 @@ fn poiseuille_start_up_profile_converges_to_series_solution() {
         }
     }
     assert!(overall > 0.6, "overall observed order {overall:.2} <= 0.6");
+}
+
+/// The same flow with mDBC no-slip walls (English et al. 2022; boundary velocity
+/// `2 v_w - v_ghost`, the antisymmetric continuation of the fluid velocity across the wall).
+///
+/// Measured: steady rms error 1.19 % (N = 20) and 0.61 % (N = 40) of u_max, against 13.3 % and
+/// 7.3 % with DBC walls: 11-12 times smaller; observed order 0.97 (the remaining error is the
+/// first-order part of the zeroth-order (Shepard) ghost velocity); the start-up profiles
+/// (t = 0.0225-0.225 s) within 1.0 % rms at N = 40; 4 s in all.
+/// Asserted: steady rms below 2 % (N = 20) and 1 % (N = 40), a sixth of DBC's or less; order
+/// above 0.8; every sampled time at N = 40 below 1 % rms; |v_y| below 1e-3 u_max.
+#[test]
+fn poiseuille_with_mdbc_no_slip_walls_beats_dbc() {
+    let mut rows = Vec::new();
+    for n in [20, 40] {
+        let o = run(n, BoundaryMethod::Mdbc(Slip::NoSlip));
+        println!(
+            "mDBC no-slip, N = {} ({} steps, {:.2} s):",
+            o.n, o.steps, o.wall_s
+        );
+        for s in &o.samples {
+            println!(
+                "  t = {:.4} s: rms error = {:.5} u_max, max error = {:.5} u_max, \
+                 max |v_y| = {:.2e} u_max",
+                s.t, s.rms, s.max, s.vy_max
+            );
+        }
+        rows.push(o);
+    }
+    let steady = |o: &Outcome| o.samples[TIMES.len() - 1].rms;
+    let order = (steady(&rows[0]) / steady(&rows[1])).ln() / 2f64.ln();
+    println!("observed order of the steady rms error, N = 20 -> 40: {order:.2}");
+    assert!(steady(&rows[0]) < 0.02, "N = 20: {:.5}", steady(&rows[0]));
+    assert!(steady(&rows[1]) < 0.01, "N = 40: {:.5}", steady(&rows[1]));
+    assert!(order > 0.8, "order {order:.2}");
+    for s in &rows[1].samples {
+        assert!(s.rms < 0.01, "N = 40, t = {}: rms {:.5}", s.t, s.rms);
+        assert!(s.vy_max < 1e-3);
+    }
 }

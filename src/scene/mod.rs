@@ -1,7 +1,10 @@
-//! Scene builders: fluid blocks on a lattice and tanks walled by boundary particles.
+//! Scene builders: fluid blocks on a lattice, tanks walled by boundary particles, and the
+//! boundary interface that defines the mDBC normals.
 
+mod interface;
 mod tank;
 
+pub use interface::{ConvexRegion, HalfSpace, assign_normals};
 pub use tank::Tank;
 
 use crate::dim::Vector;

@@ -1,6 +1,6 @@
 //! A rectangular tank of DBC boundary particles with a block of still water.
 
-use super::boundary_layers;
+use super::{ConvexRegion, HalfSpace, boundary_layers};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_positive};
 use crate::lattice;
@@ -17,7 +17,8 @@ use crate::real::Real;
 /// `dp/2` from each wall and the first boundary layer at `-dp/2`, so fluid and boundary are
 /// `dp` apart. The wall thickness is [`boundary_layers`] of the kernel support. Horizontal axes
 /// can be periodic instead of walled. Densities start hydrostatic (exact for the Tait EOS,
-/// boundary particles clamped to at least rho0), masses are `rho0 dp^d`.
+/// boundary particles clamped to at least rho0), masses are `rho0 dp^d`. Boundary particles get
+/// their mDBC normals from [`Tank::interface`] (used when the solver runs mDBC, ignored by DBC).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tank<const D: usize> {
     inner: [f64; D],
@@ -85,6 +86,29 @@ impl<const D: usize> Tank<D> {
         self.layers
     }
 
+    /// The fluid side of the walls and bed (the inner box, open at the top and across periodic
+    /// axes), from which [`Tank::build`] sets the mDBC normals.
+    pub fn interface(&self) -> ConvexRegion<D> {
+        let mut r = ConvexRegion::new();
+        for k in 0..D {
+            let unit =
+                |s: f64| -> [f64; D] { std::array::from_fn(|j| if j == k { s } else { 0.0 }) };
+            if !self.periodic[k] {
+                r = r.with(HalfSpace {
+                    a: unit(-1.0),
+                    b: 0.0,
+                });
+                if k + 1 < D {
+                    r = r.with(HalfSpace {
+                        a: unit(1.0),
+                        b: self.inner[k],
+                    });
+                }
+            }
+        }
+        r
+    }
+
     /// Builds the particles and the domain (axes for the solver), with hydrostatic densities
     /// for still-water depth `fluid_(D-1)` under gravity `g` (m/s^2).
     pub fn build<T: Real>(
@@ -135,6 +159,7 @@ impl<const D: usize> Tank<D> {
                 mass,
             );
         }
+        super::assign_normals(&mut p, &self.interface(), nl * dp);
         let margin = 2.0 * dp;
         let axes = std::array::from_fn(|k| {
             if self.periodic[k] {

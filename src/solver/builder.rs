@@ -1,6 +1,6 @@
 //! Building a [`Solver`]: parameters, validation, buffers.
 
-use super::{DampingZone, Motion, RunStats, Solver};
+use super::{BoundaryMethod, DampingZone, Motion, RunStats, Solver};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::integrator::Integrator;
@@ -44,6 +44,7 @@ pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
     dt_min: f64,
     density_band: (f64, f64),
     motions: Vec<Box<dyn Motion<D>>>,
+    boundary: BoundaryMethod,
     damping: Vec<DampingZone>,
     _k: std::marker::PhantomData<K>,
 }
@@ -73,6 +74,7 @@ impl<
             dt_min: 0.0,
             density_band: (700.0, 1300.0),
             motions: Vec::new(),
+            boundary: BoundaryMethod::Dbc,
             damping: Vec::new(),
             _k: std::marker::PhantomData,
         }
@@ -120,6 +122,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Registers a motion; particles whose `motion` field holds its index (0, 1, ...) follow it.
     pub fn motion(mut self, m: Box<dyn Motion<D>>) -> Self {
         self.motions.push(m);
+        self
+    }
+
+    /// The wall boundary condition (DBC by default). mDBC needs boundary normals, which the
+    /// scene builders set ([`crate::scene::assign_normals`]).
+    pub fn boundary(mut self, method: BoundaryMethod) -> Self {
+        self.boundary = method;
         self
     }
 
@@ -205,6 +214,15 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 });
             }
         }
+        let mdbc = matches!(self.boundary, BoundaryMethod::Mdbc(_));
+        if mdbc && !p.normal.iter().any(|n| n.iter().any(|c| *c != T::zero())) {
+            return Err(ConfigError::Invalid {
+                field: "boundary".into(),
+                reason: "mDBC needs boundary normals: build the scene with a scene builder or \
+                         set them with scene::assign_normals"
+                    .into(),
+            });
+        }
         let domain: [Axis<T>; D] = std::array::from_fn(|k| match self.domain[k] {
             Axis::Bounded { lo, hi } => Axis::Bounded {
                 lo: T::lit(lo),
@@ -263,6 +281,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             pairs: vec![0; n],
             motions: self.motions,
             damping: self.damping,
+            boundary: self.boundary,
+            mdbc_rho: if mdbc { vec![T::zero(); n] } else { Vec::new() },
+            vel_int: if mdbc {
+                vec![Vector::<T, D>::zeros(); n]
+            } else {
+                Vec::new()
+            },
             cfl: self.cfl,
             dt_min: self.dt_min,
             density_band: (T::lit(lo), T::lit(hi)),

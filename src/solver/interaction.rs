@@ -13,7 +13,9 @@
 //! - the time-step term `max_b v_ab . r_ab / (r_ab^2 + eta^2)`.
 //!
 //! A boundary particle `a` (DBC, Crespo et al. 2007, CMC 5) takes only the continuity term,
-//! from fluid neighbours; boundary-boundary pairs contribute nothing.
+//! from fluid neighbours; boundary-boundary pairs contribute nothing. Under mDBC boundary
+//! particles are skipped (their density comes from `solver/boundary.rs`) and the fluid sees
+//! the velocity that pass chose for them.
 //!
 //! Layout for speed: for each particle the neighbours within the support are first collected
 //! into a fixed-size stack buffer (indices and separations), their data gathered into local
@@ -59,10 +61,14 @@ pub(crate) struct Rates<'a, T: Real, const D: usize> {
     pub pairs: &'a mut [u32],
 }
 
-/// Per-particle inputs shared by all pairs: `1/rho` and a fluid mask (1 fluid, 0 boundary).
-pub(crate) struct Derived<'a, T: Real> {
+/// Per-particle inputs shared by all pairs: `1/rho`, a fluid mask (1 fluid, 0 boundary), the
+/// velocity each particle shows its neighbours (its own, or the mDBC extrapolated velocity of
+/// a boundary particle), and whether boundary particles take the continuity equation (DBC).
+pub(crate) struct Derived<'a, T: Real, const D: usize> {
     pub inv_rho: &'a [T],
     pub fluid_mask: &'a [T],
+    pub vel: &'a [Vector<T, D>],
+    pub boundary_continuity: bool,
 }
 
 /// The neighbours of one particle gathered into local arrays.
@@ -121,7 +127,7 @@ struct Ctx<'a, T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     env: &'a PairEnv<T>,
     cells: &'a CellList<T, D>,
     p: &'a Particles<T, D>,
-    derived: &'a Derived<'a, T>,
+    derived: &'a Derived<'a, T, D>,
 }
 
 /// Runs one interaction pass over all particles.
@@ -133,7 +139,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     env: &PairEnv<T>,
     cells: &CellList<T, D>,
     p: &Particles<T, D>,
-    derived: &Derived<'_, T>,
+    derived: &Derived<'_, T, D>,
     out: Rates<'_, T, D>,
 ) {
     let c = Ctx {
@@ -154,6 +160,13 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .for_each_init(
             Batch::<T, D>::new,
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
+                if !derived.boundary_continuity && p.kind[a].is_boundary() {
+                    *acc_a = Vector::<T, D>::zeros();
+                    *drho_a = T::zero();
+                    *vdt_a = T::zero();
+                    *np_a = 0;
+                    return;
+                }
                 let (acc, drho, vmax, count) = particle(&c, batch, a);
                 *acc_a = Vector::<T, D>::from(acc);
                 *drho_a = drho;
@@ -356,7 +369,7 @@ fn flush_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: us
     // All per-particle slices cut to one length, so one check on b covers every load.
     let (p, derived) = (c.p, c.derived);
     let n = p.pos.len();
-    let (vel, rho, mass, press) = (&p.vel[..n], &p.rho[..n], &p.mass[..n], &p.press[..n]);
+    let (vel, rho, mass, press) = (&derived.vel[..n], &p.rho[..n], &p.mass[..n], &p.press[..n]);
     let (inv_rho, mask) = (&derived.inv_rho[..n], &derived.fluid_mask[..n]);
     let padded = padded.min(CAP);
     for i in 0..padded {
@@ -395,7 +408,7 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     sums: &mut Sums<T, D>,
 ) {
     let (kernel, visc, diff, env, p) = (c.kernel, c.visc, c.diff, c.env, c.p);
-    let va: [T; D] = p.vel[a].into();
+    let va: [T; D] = c.derived.vel[a].into();
     let rho_a = p.rho[a];
     let inv_rho_a = c.derived.inv_rho[a];
     let pa = p.press[a];

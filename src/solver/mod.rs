@@ -14,6 +14,7 @@
 //! the time, the particle's original index and the quantity: a wave tank that silently loses
 //! particles gives wrong answers, and a run that stops says so.
 
+mod boundary;
 mod builder;
 mod damping;
 mod error;
@@ -24,6 +25,7 @@ mod motion;
 pub mod presets;
 mod stats;
 
+pub use boundary::{BoundaryMethod, MDBC_DETERMINANT_LIMIT, Slip};
 pub use builder::SolverBuilder;
 pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
@@ -69,6 +71,9 @@ pub struct Solver<
     pairs: Vec<u32>,
     motions: Vec<Box<dyn Motion<D>>>,
     damping: Vec<DampingZone>,
+    boundary: BoundaryMethod,
+    mdbc_rho: Vec<T>,
+    vel_int: Vec<Vector<T, D>>,
     cfl: f64,
     dt_min: f64,
     density_band: (T, T),
@@ -310,6 +315,19 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 .permute(self.cells.order(), &mut self.scratch);
             self.cells.mark_reordered();
         }
+        if let BoundaryMethod::Mdbc(slip) = self.boundary {
+            boundary::mdbc_correct(
+                &self.kernel,
+                &self.cells,
+                &self.domain,
+                &self.particles,
+                self.env.rho0,
+                slip,
+                &mut self.mdbc_rho,
+                &mut self.vel_int,
+            );
+            std::mem::swap(&mut self.particles.rho, &mut self.mdbc_rho);
+        }
         let eos = &self.eos;
         self.particles
             .press
@@ -337,6 +355,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &interaction::Derived {
                 inv_rho: &self.inv_rho,
                 fluid_mask: &self.fluid_mask,
+                vel: if self.boundary.extrapolates_velocity() {
+                    &self.vel_int
+                } else {
+                    &self.particles.vel
+                },
+                boundary_continuity: self.boundary == BoundaryMethod::Dbc,
             },
             interaction::Rates {
                 acc: &mut self.acc,
@@ -412,13 +436,20 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         p.pos
             .par_iter_mut()
             .zip(p.vel.par_iter_mut())
-            .zip(p.pos_ref.par_iter())
+            .zip(p.normal.par_iter_mut())
+            .zip(p.pos_ref.par_iter().zip(p.normal_ref.par_iter()))
             .zip(p.motion.par_iter())
-            .for_each(|(((x, v), xr), &m)| {
+            .for_each(|((((x, v), n), (xr, nr)), &m)| {
                 if let Some(mo) = motions.get(m as usize) {
                     let r = xr.map(|c| c.to_f64_lossless());
-                    *x = mo.position(&r, t).map(T::lit);
+                    let xt = mo.position(&r, t);
+                    *x = xt.map(T::lit);
                     *v = mo.velocity(&r, t).map(T::lit);
+                    // A rigid motion carries the ghost node with the body.
+                    if *nr != Vector::<T, D>::zeros() {
+                        let g = r + nr.map(|c| c.to_f64_lossless());
+                        *n = (mo.position(&g, t) - xt).map(T::lit);
+                    }
                 }
             });
     }
