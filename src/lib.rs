@@ -14,11 +14,13 @@
 //! - [`particles`], [`physics`], [`integrator`]: particle storage, equation of state,
 //!   viscosity and density diffusion options, time integrators;
 //! - [`scene`], [`solver`]: scene builders and the generic solver `Solver<D, K, V, I, F, T>`;
-//! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis.
+//! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis;
+//! - [`calibration`]: iterative paddle-signal calibration at a control point over a tank as a black box.
 //!
 //! Formulas are those of `shared/REFERENCES.md`; each item names its source.
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod convergence;
 pub mod dim;
 pub mod error;

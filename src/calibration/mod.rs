@@ -1,0 +1,43 @@
+//! Iterative wave calibration at a control point (seed thesis sections 3.3 and 5;
+//! REFERENCES.md section 6): the paddle signal is corrected from the elevation measured at the
+//! control point until the target wave is reproduced there.
+//!
+//! - [`Flume`]: the tank as a black box (paddle motion in, [`Record`] at the control point
+//!   out); [`SurrogateFlume`] is a fast linear one (known gain, lag and delay per frequency,
+//!   optional noise) for tests; an SPH tank implements the same trait.
+//! - [`calibrate_regular`]: regular waves, `H_in <- H_in H_tgt / H_out` with `H_out` from the
+//!   FFT over a stationary window (seed section 5.1), optionally the phase too.
+//! - [`calibrate_irregular`]: irregular waves, every component of the linear band corrected in
+//!   amplitude and phase (seed eqs. 3.16-3.17, [`amplitude_update`], [`phase_update`]) until
+//!   the dominant components ([`dominant_components`]) meet the tolerances; the target is a
+//!   record or a [`FocusedGroup`] with its bound waves; the converged spectrum is compared
+//!   with second-order theory ([`second_order_comparison`]).
+//! - [`History`]: every iteration (paddle signal, record, per-component target/input/output
+//!   amplitude and phase, errors), with CSV writers; [`CalibrationError::NotConverged`] keeps
+//!   it.
+//!
+//! Conventions are those of [`crate::wave`]: a component at a point is `a cos(omega t + phi)`,
+//! phases referred to `t = 0`; with it a linear tank is linear and time invariant, and both
+//! updates are exact for it (one correction reaches the target).
+
+mod error;
+mod flume;
+mod harmonics;
+mod history;
+mod irregular;
+mod record;
+mod regular;
+mod surrogate;
+mod target;
+mod update;
+
+pub use error::CalibrationError;
+pub use flume::Flume;
+pub use harmonics::{Region, RegionEnergy, SecondOrderComparison, SpectrumBin, second_order_comparison};
+pub use history::{ComponentState, History, Iteration};
+pub use irregular::{IrregularCalibration, IrregularConfig, calibrate_irregular, target_components};
+pub use record::Record;
+pub use regular::{RegularCalibration, RegularConfig, RegularTarget, calibrate_regular};
+pub use surrogate::SurrogateFlume;
+pub use target::FocusedGroup;
+pub use update::{amplitude_update, dominant_components, phase_update};
