@@ -45,10 +45,7 @@ pub enum CalibrationError {
 
 impl CalibrationError {
     /// Wraps a flume's error for run `iteration` (1-based).
-    pub fn flume(
-        iteration: usize,
-        source: impl std::error::Error + Send + Sync + 'static,
-    ) -> Self {
+    pub fn flume(iteration: usize, source: impl std::error::Error + Send + Sync + 'static) -> Self {
         CalibrationError::Flume {
             iteration,
             source: Box::new(source),

@@ -184,7 +184,11 @@ pub fn second_order_comparison(
         add(c.frequency, c.amplitude, c.phase);
     }
     for b in bound_components(&sea, BoundTerms::Both) {
-        add(b.component.frequency, b.component.amplitude, b.component.phase);
+        add(
+            b.component.frequency,
+            b.component.amplitude,
+            b.component.phase,
+        );
     }
     let mut out = SecondOrderComparison {
         band,
@@ -202,14 +206,14 @@ pub fn second_order_comparison(
             theory: 0.0,
         },
     };
-    for n in 1..analysis.len() {
+    for (n, (th, &measured)) in theory.iter().zip(analysis.amplitudes()).enumerate().skip(1) {
         let f = analysis.frequency(n);
         let region = Region::of(f, band);
         let bin = SpectrumBin {
             frequency: f,
             region,
-            measured: analysis.amplitudes()[n],
-            theory: theory[n].norm(),
+            measured,
+            theory: th.norm(),
         };
         let e = match region {
             Region::Sub => Some(&mut out.sub),

@@ -298,8 +298,7 @@ pub fn calibrate_irregular<F: Flume + ?Sized>(
                 dominant: is_dominant[i],
             });
         }
-        let converged =
-            amp_err < config.amplitude_tolerance && phase_err < config.phase_tolerance;
+        let converged = amp_err < config.amplitude_tolerance && phase_err < config.phase_tolerance;
         if converged {
             let second_order = second_order_comparison(&window, dt, t0, config.band, &paddle)?;
             history.iterations.push(Iteration {

@@ -20,22 +20,26 @@
 //! phases referred to `t = 0`; with it a linear tank is linear and time invariant, and both
 //! updates are exact for it (one correction reaches the target).
 
-mod error;
-mod flume;
-mod harmonics;
-mod history;
-mod irregular;
-mod record;
-mod regular;
-mod surrogate;
-mod target;
-mod update;
+pub mod error;
+pub mod flume;
+pub mod harmonics;
+pub mod history;
+pub mod irregular;
+pub mod record;
+pub mod regular;
+pub mod surrogate;
+pub mod target;
+pub mod update;
 
 pub use error::CalibrationError;
 pub use flume::Flume;
-pub use harmonics::{Region, RegionEnergy, SecondOrderComparison, SpectrumBin, second_order_comparison};
+pub use harmonics::{
+    Region, RegionEnergy, SecondOrderComparison, SpectrumBin, second_order_comparison,
+};
 pub use history::{ComponentState, History, Iteration};
-pub use irregular::{IrregularCalibration, IrregularConfig, calibrate_irregular, target_components};
+pub use irregular::{
+    IrregularCalibration, IrregularConfig, calibrate_irregular, target_components,
+};
 pub use record::Record;
 pub use regular::{RegularCalibration, RegularConfig, RegularTarget, calibrate_regular};
 pub use surrogate::SurrogateFlume;

@@ -65,7 +65,8 @@ impl Record {
         require_positive("time step", dt)?;
         for (i, &t) in time.iter().enumerate() {
             let expected = time[0] + i as f64 * dt;
-            if !((t - expected).abs() <= 1e-6 * dt) {
+            let on_grid = (t - expected).abs() <= 1e-6 * dt;
+            if !on_grid {
                 return Err(ConfigError::out_of_range(
                     format!("time[{i}]"),
                     t,

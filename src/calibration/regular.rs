@@ -126,14 +126,16 @@ impl RegularConfig {
     pub fn validate(&self, period: f64) -> Result<(), ConfigError> {
         require_positive("duration", self.duration)?;
         require_positive("dt", self.dt)?;
-        if !(self.dt < 0.5 * period) {
+        let below_nyquist = self.dt < 0.5 * period;
+        if !below_nyquist {
             return Err(ConfigError::out_of_range(
                 "dt",
                 self.dt,
                 format!("< period / 2 = {} (Nyquist)", 0.5 * period),
             ));
         }
-        if !(self.dt <= 0.5 * self.duration) {
+        let two_samples = self.dt <= 0.5 * self.duration;
+        if !two_samples {
             return Err(ConfigError::out_of_range(
                 "dt",
                 self.dt,
@@ -156,9 +158,13 @@ impl RegularConfig {
         }
         let span = self.duration - self.window_start;
         if span * (1.0 + 1e-9) < periods as f64 * period {
+            let (field, value) = match self.window_periods {
+                Some(p) => ("window_periods", p as f64),
+                None => ("window_start", self.window_start),
+            };
             return Err(ConfigError::out_of_range(
-                "window_periods",
-                periods as f64,
+                field,
+                value,
                 format!(
                     "at most {} periods of {period} s after window_start = {} s",
                     (span * (1.0 + 1e-9) / period).floor(),
@@ -268,7 +274,8 @@ pub fn calibrate_regular<F: Flume + ?Sized>(
     let (mut a_in, mut phi_in) = (a_tgt, wrap_phase(target.phase));
     let mut history = History::default();
     for index in 1..=config.max_iterations {
-        let motion = paddle.regular_signal(2.0 * a_in, target.period, phi_in, config.order, &times)?;
+        let motion =
+            paddle.regular_signal(2.0 * a_in, target.period, phi_in, config.order, &times)?;
         let record = flume
             .run(&motion)
             .map_err(|e| CalibrationError::flume(index, e))?;
@@ -309,9 +316,9 @@ pub fn calibrate_regular<F: Flume + ?Sized>(
             phi_in = phase_update(phi_in, target.phase, phi_out);
         }
     }
-    let last = history.last().map_or((f64::NAN, f64::NAN), |i| {
-        (i.amplitude_error, i.phase_error)
-    });
+    let last = history
+        .last()
+        .map_or((f64::NAN, f64::NAN), |i| (i.amplitude_error, i.phase_error));
     Err(CalibrationError::NotConverged {
         iterations: history.len(),
         amplitude_error: last.0,
@@ -332,7 +339,9 @@ fn first_harmonic(
         iteration: index,
         reason,
     };
-    let m0 = ((config.window_start - record.t0()) / dt - 1e-9).ceil().max(0.0) as usize;
+    let m0 = ((config.window_start - record.t0()) / dt - 1e-9)
+        .ceil()
+        .max(0.0) as usize;
     if m0 + 1 >= record.len() {
         return Err(bad(format!(
             "the record ends at {} s, before the analysis window starts at {} s",

@@ -173,8 +173,7 @@ impl SurrogateFlume {
                 "finite and >= 0",
             ));
         }
-        let phase =
-            FRAC_PI_2 - k * (p.x_target() - p.x_paddle()) - self.lag - TAU * f * self.delay;
+        let phase = FRAC_PI_2 - k * (p.x_target() - p.x_paddle()) - self.lag - TAU * f * self.delay;
         Ok(Complex::from_polar(tf * g, phase))
     }
 

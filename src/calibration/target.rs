@@ -54,7 +54,8 @@ impl FocusedGroup {
                 format!("a divisor of duration = {} s", self.duration),
             ));
         }
-        if !(self.dt < 0.5 / self.band.f_hi) {
+        let below_nyquist = self.dt < 0.5 / self.band.f_hi;
+        if !below_nyquist {
             return Err(ConfigError::out_of_range(
                 "dt",
                 self.dt,

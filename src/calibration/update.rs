@@ -64,7 +64,8 @@ pub fn phase_update(phi_in: f64, phi_tgt: f64, phi_out: f64) -> f64 {
 /// ```
 pub fn dominant_components(amplitudes: &[f64], share: f64) -> Vec<usize> {
     let total: f64 = amplitudes.iter().map(|a| a * a).sum();
-    if !(total > 0.0) {
+    let has_energy = total > 0.0;
+    if !has_energy {
         return Vec::new();
     }
     let mut order: Vec<usize> = (0..amplitudes.len()).collect();
