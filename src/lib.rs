@@ -15,7 +15,7 @@
 //!   viscosity and density diffusion options, time integrators;
 //! - [`scene`], [`solver`]: scene builders and the generic solver `Solver<D, K, V, I, F, T>`;
 //! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis;
-//! - [`calibration`]: iterative paddle-signal calibration at a control point over a tank as a black box.
+//! - [`calibration`]: iterative paddle-signal calibration at a control point, the tank a black box.
 //!
 //! Formulas are those of `shared/REFERENCES.md`; each item names its source.
 #![warn(missing_docs)]
