@@ -1,24 +1,20 @@
-//! A first 2D regular-wave tank: piston wavemaker (Biesel first order with a ramp), damping
-//! zone over the last wavelength, free-surface gauges; prints the first-harmonic amplitude and
-//! phase at each gauge against the Airy target over the last whole periods.
+//! A 2D regular-wave tank built with `tank::WaveTank`: piston (or flap) wavemaker, damping zone
+//! (or 1:10 beach), gauges; prints the first-harmonic amplitude ratio and phase error at each
+//! gauge against the Airy target, the second harmonic against Stokes-2, and the reflection
+//! coefficient.
 //!
-//! `cargo run --release --example wave_tank -- [--dp 0.02] [--period 1.0] [--height 0.04]
-//!  [--depth 0.3] [--periods 8] [--coefsound 15]`
+//! `cargo run --release --example wave_tank -- [--dp 0.02] [--period 0.8] [--height 0.04]
+//!  [--depth 0.3] [--periods 8] [--coefh 1.3] [--coefsound 10] [--flap] [--beach]
+//!  [--artificial 0.01] [--dbc] [--csv gauges.csv]`
 //!
-//! Groundwork for the wave-tank issue: DBC walls, artificial viscosity 0.01, Fourtakas 0.1,
-//! Symplectic, coefh 1.0 (DualSPHysics convention).
+//! Defaults: Wendland C2, laminar viscosity 1e-6 m^2/s, Fourtakas 0.1, Symplectic, mDBC
+//! no-slip (seed Table 4.2); damping from 2 to 3 wavelengths (beta 10).
 
-use sphwave::kernel::{Kernel, WendlandC2};
-use sphwave::neighbours::CellList;
-use sphwave::particles::ParticleKind;
-use sphwave::physics::{Artificial, Fourtakas, Tait};
-use sphwave::probe::SurfaceGauge;
-use sphwave::scene::Tank;
-use sphwave::solver::presets::DualSphysics2d;
-use sphwave::solver::{DampingZone, SeriesTranslation, SolverBuilder};
-use sphwave::spectral::analysis::{Window, analyse, whole_periods};
-use sphwave::wave::dispersion::LinearWave;
-use sphwave::wave::paddle::{PaddleConfig, PaddleKind, PaddleOrder};
+use sphwave::kernel::WendlandC2;
+use sphwave::physics::{Artificial, Fourtakas, Laminar, Viscosity};
+use sphwave::probe::GaugeRecorder;
+use sphwave::solver::{BoundaryMethod, Solver};
+use sphwave::tank::{TankScene, WaveTank, reflection_least_squares, regular_report};
 
 fn arg(args: &[String], name: &str, default: f64) -> f64 {
     args.iter()
@@ -28,96 +24,103 @@ fn arg(args: &[String], name: &str, default: f64) -> f64 {
         .unwrap_or(default)
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let (dp, period, height) = (
-        arg(&args, "--dp", 0.02),
-        arg(&args, "--period", 1.0),
-        arg(&args, "--height", 0.04),
-    );
-    let (depth, periods, coefsound) = (
-        arg(&args, "--depth", 0.3),
-        arg(&args, "--periods", 8.0),
-        arg(&args, "--coefsound", 15.0),
-    );
-    let g = 9.81;
-    let wave = LinearWave::from_period(period, depth, g)?;
-    let lambda = wave.wavelength();
-    let length = 2.5 * lambda;
-    let h = 2f64.sqrt() * dp;
-    let eos = Tait::from_coefsound(coefsound, g, depth, 1000.0, 7.0)?;
-    let (mut p, dom) = Tank::<2>::new(
-        [length, 2.0 * depth],
-        [length, depth],
-        dp,
-        WendlandC2::SUPPORT * h,
-    )?
-    .headroom(depth)?
-    .build::<f64>(&eos, g)?;
-    for i in 0..p.len() {
-        if p.kind[i] == ParticleKind::FixedBoundary && p.pos[i][0] < 0.0 {
-            p.kind[i] = ParticleKind::MovingBoundary;
-            p.motion[i] = 0;
-        }
+fn run<V: Viscosity + Default>(
+    mut scene: TankScene<f64, 2>,
+    visc: V,
+    dbc: bool,
+    periods: f64,
+    csv: Option<&str>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let period = scene.wave.period();
+    let mut b = scene
+        .solver_builder::<WendlandC2, V, _, Fourtakas>()?
+        .viscosity(visc)
+        .diffusion(Fourtakas::new(0.1)?);
+    if dbc {
+        b = b.boundary(BoundaryMethod::Dbc);
     }
-    let t_end = periods * period;
-    let dt_s = period / 200.0;
-    let times: Vec<f64> = (0..=((t_end / dt_s).ceil() as usize))
-        .map(|i| i as f64 * dt_s)
-        .collect();
-    let paddle = PaddleConfig::new(PaddleKind::Piston, depth, 0.0, 0.0)?.with_ramp(2.0 * period)?;
-    let stroke = paddle.regular_signal(height, period, 0.0, PaddleOrder::First, &times)?;
-    let n = p.len();
-    let mut s: DualSphysics2d = SolverBuilder::new(p, h, eos, dom)
-        .gravity([0.0, -g])
-        .viscosity(Artificial::new(0.01, 1.0)?)
-        .diffusion(Fourtakas::new(0.1)?)
-        .motion(Box::new(SeriesTranslation::new(stroke, 0)?))
-        .damping(DampingZone::new(length - lambda, length, 10.0)?)
-        .build()?;
-    let gauges_x = [0.5 * lambda, 1.0 * lambda];
-    let gauges: Vec<SurfaceGauge<2>> = gauges_x
-        .iter()
-        .map(|&x| SurfaceGauge::new([x, 0.0], 0.0, 2.0 * depth, 0.5 * dp, 0.4))
-        .collect::<Result<_, _>>()?;
-    let dt_out = period / 20.0;
-    let mut records = vec![Vec::new(); gauges.len()];
-    s.run_until(t_end, dt_out, |s| {
-        let p = s.particles();
-        if let Ok(cells) = CellList::around(&p.pos, s.kernel().support_radius()) {
-            for (g, r) in gauges.iter().zip(records.iter_mut()) {
-                r.push(g.measure(p, s.kernel(), &cells).unwrap_or(f64::NAN) - depth);
-            }
-        }
-    })?;
+    let mut s: Solver<2, WendlandC2, V> = b.build()?;
+    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth)?;
+    for (x, g) in scene.gauge_x.iter().zip(&scene.gauges) {
+        rec.add_surface(format!("eta_x{x:.3}"), g.clone());
+    }
+    let n = s.particles().len();
+    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))?;
     let st = s.stats();
     println!(
-        "# particles={n} steps={} wall_s={:.1} particle_steps_per_s={:.3e} lambda={lambda:.3} kh={:.3} H/dp={:.1}",
+        "# particles={n} steps={} wall_s={:.1} particle_steps_per_s={:.3e} lambda={:.3} kh={:.3} H/dp={:.1}",
         st.steps,
         st.wall_s,
         st.particle_steps_per_s(),
-        wave.kh(),
-        height / dp
+        scene.wave.wavelength(),
+        scene.wave.kh(),
+        scene.height / scene.dp
     );
-    println!("x_over_lambda,amp_ratio,phase_rad");
-    for (x, r) in gauges_x.iter().zip(&records) {
-        // The last 3 whole periods.
-        let m = whole_periods((3.0 * period / dt_out).round() as usize, dt_out, period)?;
-        let start = r.len() - m;
-        let an = analyse(
-            &r[start..],
-            dt_out,
-            start as f64 * dt_out,
-            Window::Rectangular,
-        )?;
-        if let Some(k) = an.bin_of(1.0 / period) {
-            println!(
-                "{:.2},{:.4},{:.4}",
-                x / lambda,
-                an.amplitudes()[k] / (0.5 * height),
-                an.phases()[k]
-            );
-        }
+    if let Some(path) = csv {
+        rec.write_csv(std::io::BufWriter::new(std::fs::File::create(path)?))?;
+    }
+    let cols: Vec<&[f64]> = (0..scene.gauges.len())
+        .map(|i| rec.column(i).unwrap_or(&[]))
+        .collect();
+    let rep = regular_report(
+        &scene.wave,
+        scene.height,
+        scene.paddle.x_target(),
+        &scene.gauge_x,
+        &cols,
+        rec.interval(),
+        0.0,
+        3.0,
+    )?;
+    println!("x_over_lambda,amp_ratio,phase_err_rad,second_ratio,mean_m");
+    for r in &rep {
+        println!(
+            "{:.2},{:.4},{:.4},{:.3},{:.5}",
+            r.x_over_lambda, r.amp_ratio, r.phase_error, r.second_ratio, r.harmonics.mean
+        );
+    }
+    let h: Vec<_> = rep.iter().map(|r| r.harmonics).collect();
+    if let Ok(refl) = reflection_least_squares(scene.wave.k(), &scene.gauge_x, &h) {
+        println!("# reflection coefficient {:.3}", refl.coefficient);
     }
     Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let has = |f: &str| args.iter().any(|a| a == f);
+    let mut tank =
+        WaveTank::<2>::regular(arg(&args, "--height", 0.04), arg(&args, "--period", 0.8))?
+            .depth(arg(&args, "--depth", 0.3))?
+            .dp(arg(&args, "--dp", 0.02))?
+            .coefh(arg(&args, "--coefh", 1.3))?
+            .coefsound(arg(&args, "--coefsound", 10.0))?
+            .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])?
+            .damping(2.0, 3.0, 10.0)?;
+    if has("--flap") {
+        tank = tank.flap();
+    }
+    if has("--beach") {
+        tank = tank.beach(2.0, 0.1)?;
+    }
+    let periods = arg(&args, "--periods", 8.0);
+    let period = tank.period();
+    let scene = tank.duration(periods * period + 1.0)?.build::<f64>()?;
+    let csv = args
+        .iter()
+        .position(|a| a == "--csv")
+        .and_then(|i| args.get(i + 1))
+        .map(|s| s.as_str());
+    let alpha = arg(&args, "--artificial", 0.0);
+    if alpha > 0.0 {
+        run(
+            scene,
+            Artificial::new(alpha, 1.0)?,
+            has("--dbc"),
+            periods,
+            csv,
+        )
+    } else {
+        run(scene, Laminar::new(1e-6)?, has("--dbc"), periods, csv)
+    }
 }

@@ -37,6 +37,7 @@ pub mod reference;
 pub mod scene;
 pub mod solver;
 pub mod spectral;
+pub mod tank;
 pub mod wave;
 
 pub use error::ConfigError;

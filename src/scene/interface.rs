@@ -133,8 +133,20 @@ pub fn assign_normals<T: Real, const D: usize>(
     region: &ConvexRegion<D>,
     reach: f64,
 ) -> usize {
+    let n = particles.len();
+    assign_normals_in(particles, region, reach, 0..n)
+}
+
+/// [`assign_normals`] restricted to the particles with indices in `range` (e.g. one wall of
+/// a scene whose other walls have their own regions).
+pub fn assign_normals_in<T: Real, const D: usize>(
+    particles: &mut Particles<T, D>,
+    region: &ConvexRegion<D>,
+    reach: f64,
+    range: std::ops::Range<usize>,
+) -> usize {
     let mut set = 0;
-    for i in 0..particles.len() {
+    for i in range {
         if !particles.kind[i].is_boundary() {
             continue;
         }

@@ -4,7 +4,7 @@
 mod interface;
 mod tank;
 
-pub use interface::{ConvexRegion, HalfSpace, assign_normals};
+pub use interface::{ConvexRegion, HalfSpace, assign_normals, assign_normals_in};
 pub use tank::Tank;
 
 use crate::dim::Vector;

@@ -162,6 +162,11 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         &mut self.particles
     }
 
+    /// The domain (bounded or periodic axes, m).
+    pub fn domain(&self) -> &[Axis<T>; D] {
+        &self.domain
+    }
+
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
         self.time

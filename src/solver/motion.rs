@@ -67,6 +67,11 @@ impl SeriesTranslation {
         Ok(Self { series, axis })
     }
 
+    /// The displacement (m) at `t` (s): linear interpolation, held outside the series.
+    pub fn displacement_at(&self, t: f64) -> f64 {
+        self.series.position_at(t)
+    }
+
     /// The slope of the series at `t` (m/s).
     pub fn speed_at(&self, t: f64) -> f64 {
         let (ts, xs) = (self.series.time(), self.series.position());

@@ -1,0 +1,465 @@
+//! The wave-tank parameters (seed Table 4.1) and their validation.
+
+use crate::error::{ConfigError, require_positive};
+use crate::wave::dispersion::LinearWave;
+use crate::wave::motion_file::MotionSeries;
+use crate::wave::paddle::{PaddleKind, PaddleOrder};
+use crate::wave::synthesis::Component;
+use crate::wave::{G, require_finite};
+
+/// What drives the paddle.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drive {
+    /// A regular wave of the tank's design height and period, first order (Biesel) or with
+    /// Madsen's second-order correction (piston only), with phase 0 at the paddle.
+    Regular(PaddleOrder),
+    /// Linear target components (frequency, amplitude, phase) at the paddle's target point
+    /// ([`WaveTank::target_x`]); each is converted with its own transfer function.
+    Components(Vec<Component>),
+    /// A displacement time series (m against s; for a flap, the horizontal displacement at the
+    /// still water level), e.g. read from a DualSPHysics-style motion file.
+    Series(MotionSeries),
+}
+
+/// What absorbs the waves at the far end of the tank.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Absorber {
+    /// Nothing: a vertical end wall reflects.
+    None,
+    /// A damping zone (seed eq. 4.4) from `start` to `end` (in wavelengths from the paddle),
+    /// with coefficient `beta` (1/s); the end wall is at `end`.
+    Damping {
+        /// Start of the zone (wavelengths).
+        start: f64,
+        /// End of the zone and the end wall (wavelengths).
+        end: f64,
+        /// Strength (1/s): 10 suits a zone one wavelength long, 5 two (seed section 4.3.2).
+        beta: f64,
+    },
+    /// A plane beach rising from the bed at `toe` (wavelengths from the paddle) with slope
+    /// `slope` (vertical over horizontal, 0.1 for 1:10), to `freeboard` above the still water
+    /// level, where the end wall stands.
+    Beach {
+        /// Toe of the beach (wavelengths).
+        toe: f64,
+        /// Slope (rise over run).
+        slope: f64,
+    },
+}
+
+/// Across the flume (3D only): side walls or a periodic axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sides {
+    /// Boundary-particle side walls at `y = 0` and `y = W`.
+    Walls,
+    /// Periodic across the flume (an infinitely wide wave front).
+    Periodic,
+}
+
+/// The parameters of a numerical wave tank (seed Table 4.1). Build with
+/// [`WaveTank::regular`] or [`WaveTank::new`], adjust with the setters (each validates its
+/// field), then [`WaveTank::build`] the particles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaveTank<const D: usize> {
+    pub(super) kind: PaddleKind,
+    pub(super) drive: Drive,
+    pub(super) height: f64,
+    pub(super) period: f64,
+    pub(super) depth: Option<f64>,
+    pub(super) dp: Option<f64>,
+    pub(super) per_height: f64,
+    pub(super) coefh: f64,
+    pub(super) coefsound: f64,
+    pub(super) gamma: f64,
+    pub(super) rho0: f64,
+    pub(super) g: f64,
+    pub(super) absorber: Absorber,
+    pub(super) gauges: Vec<f64>,
+    pub(super) gauge_threshold: f64,
+    pub(super) target_x: f64,
+    pub(super) ramp_periods: f64,
+    pub(super) duration: f64,
+    pub(super) freeboard: Option<f64>,
+    pub(super) back: Option<f64>,
+    pub(super) width: f64,
+    pub(super) sides: Sides,
+    pub(super) support: f64,
+}
+
+impl<const D: usize> WaveTank<D> {
+    /// A tank for regular waves of height `height` (m) and period `period` (s), first order,
+    /// with every other parameter at its seed default: depth = wavelength, `H/dp = 10`,
+    /// coefh 1.3, coefsound 20, gamma 7, a piston, damping from 3 to 5 wavelengths with
+    /// beta 5, gauges at 0.5, 1, 1.25, 1.5, 1.75, 2, 2.5 and 3 wavelengths, a ramp of two
+    /// periods, a signal of 20 periods.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `height` or `period`.
+    pub fn regular(height: f64, period: f64) -> Result<Self, ConfigError> {
+        Self::new(height, period, Drive::Regular(PaddleOrder::First))
+    }
+
+    /// A tank whose paddle is driven by `drive`; `height` (m) and `period` (s) are the design
+    /// wave that sets the wavelength, the default spacing and the analysis (for irregular
+    /// drives: the significant height and the peak period).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `height` or `period`.
+    pub fn new(height: f64, period: f64, drive: Drive) -> Result<Self, ConfigError> {
+        require_positive("wave.height", height)?;
+        require_positive("wave.period", period)?;
+        Ok(Self {
+            kind: PaddleKind::Piston,
+            drive,
+            height,
+            period,
+            depth: None,
+            dp: None,
+            per_height: 10.0,
+            coefh: 1.3,
+            coefsound: 20.0,
+            gamma: 7.0,
+            rho0: 1000.0,
+            g: G,
+            absorber: Absorber::Damping {
+                start: 3.0,
+                end: 5.0,
+                beta: 5.0,
+            },
+            gauges: vec![0.5, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0],
+            gauge_threshold: 0.5,
+            target_x: 0.0,
+            ramp_periods: 2.0,
+            duration: 20.0 * period,
+            freeboard: None,
+            back: None,
+            width: 0.0,
+            sides: Sides::Periodic,
+            support: 2.0,
+        })
+    }
+
+    /// A flap hinged at the bed below the paddle instead of a piston.
+    pub fn flap(mut self) -> Self {
+        self.kind = PaddleKind::Flap;
+        self
+    }
+
+    /// Builds walls thick enough for kernel `K` (`ceil(K::SUPPORT h / dp)` layers; by default
+    /// for a support of `2 h`, the Wendland kernels and the cubic spline).
+    pub fn for_kernel<K: crate::kernel::Kernel>(mut self) -> Self {
+        self.support = K::SUPPORT;
+        self
+    }
+
+    /// The wavemaker type.
+    pub fn paddle_kind(&self) -> PaddleKind {
+        self.kind
+    }
+
+    /// Still-water depth (m; default: the deep-water wavelength, seed Table 4.1).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `tank.depth`.
+    pub fn depth(mut self, depth: f64) -> Result<Self, ConfigError> {
+        require_positive("tank.depth", depth)?;
+        self.depth = Some(depth);
+        Ok(self)
+    }
+
+    /// Particle spacing (m); by default `H / particles_per_height`.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `numerics.dp`.
+    pub fn dp(mut self, dp: f64) -> Result<Self, ConfigError> {
+        require_positive("numerics.dp", dp)?;
+        self.dp = Some(dp);
+        Ok(self)
+    }
+
+    /// Chooses `dp = H / n` (used when [`WaveTank::dp`] is not given; default 10).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `numerics.particles_per_height` (must be in [2, 100]).
+    pub fn particles_per_height(mut self, n: f64) -> Result<Self, ConfigError> {
+        if !(2.0..=100.0).contains(&n) {
+            return Err(ConfigError::out_of_range(
+                "numerics.particles_per_height",
+                n,
+                "in [2, 100]",
+            ));
+        }
+        self.per_height = n;
+        self.dp = None;
+        Ok(self)
+    }
+
+    /// Smoothing-length coefficient: `h = coefh sqrt(D) dp` (DualSPHysics convention; default
+    /// 1.3).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `numerics.coefh` (must be in (0.5, 3]).
+    pub fn coefh(mut self, coefh: f64) -> Result<Self, ConfigError> {
+        if !(coefh > 0.5 && coefh <= 3.0) {
+            return Err(ConfigError::out_of_range(
+                "numerics.coefh",
+                coefh,
+                "in (0.5, 3.0]",
+            ));
+        }
+        self.coefh = coefh;
+        Ok(self)
+    }
+
+    /// Speed-of-sound coefficient: `c0 = coefsound sqrt(g depth)` (default 20).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `numerics.coefsound` (must be in [5, 100]).
+    pub fn coefsound(mut self, coefsound: f64) -> Result<Self, ConfigError> {
+        if !(5.0..=100.0).contains(&coefsound) {
+            return Err(ConfigError::out_of_range(
+                "numerics.coefsound",
+                coefsound,
+                "in [5, 100]",
+            ));
+        }
+        self.coefsound = coefsound;
+        Ok(self)
+    }
+
+    /// The absorber at the far end.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the absorber field out of range.
+    pub fn absorber(mut self, absorber: Absorber) -> Result<Self, ConfigError> {
+        match absorber {
+            Absorber::None => {}
+            Absorber::Damping { start, end, beta } => {
+                require_positive("absorber.start", start)?;
+                if !(end.is_finite() && end > start) {
+                    return Err(ConfigError::out_of_range(
+                        "absorber.end",
+                        end,
+                        format!("finite and > absorber.start = {start}"),
+                    ));
+                }
+                require_positive("absorber.beta", beta)?;
+            }
+            Absorber::Beach { toe, slope } => {
+                require_positive("absorber.toe", toe)?;
+                if !(slope > 0.0 && slope <= 1.0) {
+                    return Err(ConfigError::out_of_range(
+                        "absorber.slope",
+                        slope,
+                        "in (0, 1]",
+                    ));
+                }
+            }
+        }
+        self.absorber = absorber;
+        Ok(self)
+    }
+
+    /// A damping zone from `start` to `end` wavelengths with coefficient `beta` (1/s).
+    ///
+    /// # Errors
+    /// As [`WaveTank::absorber`].
+    pub fn damping(self, start: f64, end: f64, beta: f64) -> Result<Self, ConfigError> {
+        self.absorber(Absorber::Damping { start, end, beta })
+    }
+
+    /// A plane beach with its toe at `toe` wavelengths and slope `slope` (0.1 for 1:10).
+    ///
+    /// # Errors
+    /// As [`WaveTank::absorber`].
+    pub fn beach(self, toe: f64, slope: f64) -> Result<Self, ConfigError> {
+        self.absorber(Absorber::Beach { toe, slope })
+    }
+
+    /// Free-surface gauge positions, in wavelengths from the paddle.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `gauges[i]` (finite and > 0).
+    pub fn gauges(mut self, x_over_lambda: &[f64]) -> Result<Self, ConfigError> {
+        for (i, &x) in x_over_lambda.iter().enumerate() {
+            require_positive(&format!("gauges[{i}]"), x)?;
+        }
+        self.gauges = x_over_lambda.to_vec();
+        Ok(self)
+    }
+
+    /// The kernel-sum threshold of the free-surface gauges (default 0.5, see
+    /// [`crate::tank::TankScene::gauges`]).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `gauge.threshold` (in (0, 1)).
+    pub fn gauge_threshold(mut self, threshold: f64) -> Result<Self, ConfigError> {
+        if !(threshold > 0.0 && threshold < 1.0) {
+            return Err(ConfigError::out_of_range(
+                "gauge.threshold",
+                threshold,
+                "in (0, 1)",
+            ));
+        }
+        self.gauge_threshold = threshold;
+        Ok(self)
+    }
+
+    /// The abscissa (m) where [`Drive::Components`] targets are given (default 0, the paddle).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `wave.target_x` (finite, >= 0).
+    pub fn target_x(mut self, x: f64) -> Result<Self, ConfigError> {
+        require_finite("wave.target_x", x)?;
+        if x < 0.0 {
+            return Err(ConfigError::out_of_range("wave.target_x", x, ">= 0"));
+        }
+        self.target_x = x;
+        Ok(self)
+    }
+
+    /// Ramp of the paddle signal, in periods (default 2; 0 for none).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `wave.ramp_periods` (finite, >= 0).
+    pub fn ramp_periods(mut self, n: f64) -> Result<Self, ConfigError> {
+        if !(n.is_finite() && n >= 0.0) {
+            return Err(ConfigError::out_of_range(
+                "wave.ramp_periods",
+                n,
+                "finite and >= 0",
+            ));
+        }
+        self.ramp_periods = n;
+        Ok(self)
+    }
+
+    /// Length of the generated paddle signal (s; default 20 periods): after it the paddle
+    /// holds its last position.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `wave.duration`.
+    pub fn duration(mut self, duration: f64) -> Result<Self, ConfigError> {
+        require_positive("wave.duration", duration)?;
+        self.duration = duration;
+        Ok(self)
+    }
+
+    /// Height of the walls and the paddle above the still water level (m; default
+    /// `max(2 H, 0.2 depth)`).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `tank.freeboard`.
+    pub fn freeboard(mut self, freeboard: f64) -> Result<Self, ConfigError> {
+        require_positive("tank.freeboard", freeboard)?;
+        self.freeboard = Some(freeboard);
+        Ok(self)
+    }
+
+    /// Length of bed behind the paddle (m; default `max(10 H, stroke + wall)` as the seed's
+    /// "bottom back to -10 H").
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `tank.back`.
+    pub fn back(mut self, back: f64) -> Result<Self, ConfigError> {
+        require_positive("tank.back", back)?;
+        self.back = Some(back);
+        Ok(self)
+    }
+
+    /// Width (m) of a 3D flume and what bounds it across (ignored in 2D).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `tank.width`.
+    pub fn width(mut self, width: f64, sides: Sides) -> Result<Self, ConfigError> {
+        require_positive("tank.width", width)?;
+        self.width = width;
+        self.sides = sides;
+        Ok(self)
+    }
+
+    /// Gravity (m/s^2, default [`G`]).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `g`.
+    pub fn gravity(mut self, g: f64) -> Result<Self, ConfigError> {
+        require_positive("g", g)?;
+        self.g = g;
+        Ok(self)
+    }
+
+    /// The design height (m).
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// The design period (s).
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// The still-water depth (m): given, or the wavelength of the design period in water that
+    /// deep (seed Table 4.1).
+    ///
+    /// # Errors
+    /// [`ConfigError`] from the dispersion relation.
+    pub fn resolved_depth(&self) -> Result<f64, ConfigError> {
+        match self.depth {
+            Some(d) => Ok(d),
+            None => Ok(LinearWave::depth_equal_to_wavelength(self.period, self.g)?.depth()),
+        }
+    }
+
+    /// The design wave (period and wavenumber in the resolved depth).
+    ///
+    /// # Errors
+    /// [`ConfigError`] from the dispersion relation.
+    pub fn design_wave(&self) -> Result<LinearWave, ConfigError> {
+        LinearWave::from_period(self.period, self.resolved_depth()?, self.g)
+    }
+
+    /// The particle spacing (m): given, or `H / particles_per_height`.
+    pub fn resolved_dp(&self) -> f64 {
+        self.dp.unwrap_or(self.height / self.per_height)
+    }
+
+    /// The smoothing length `h = coefh sqrt(D) dp` (m).
+    pub fn smoothing_length(&self) -> f64 {
+        self.coefh * (D as f64).sqrt() * self.resolved_dp()
+    }
+
+    /// The speed of sound `c0 = coefsound sqrt(g depth)` (m/s).
+    ///
+    /// # Errors
+    /// [`ConfigError`] from the dispersion relation.
+    pub fn sound_speed(&self) -> Result<f64, ConfigError> {
+        Ok(self.coefsound * (self.g * self.resolved_depth()?).sqrt())
+    }
+
+    /// Checks the combination of fields (each setter checked its own).
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        if D == 3 && self.width <= 0.0 {
+            return Err(ConfigError::out_of_range(
+                "tank.width",
+                self.width,
+                "> 0 for a 3D flume (call .width())",
+            ));
+        }
+        let d = self.resolved_depth()?;
+        let dp = self.resolved_dp();
+        if d / dp < 4.0 {
+            return Err(ConfigError::out_of_range(
+                "numerics.dp",
+                dp,
+                format!("<= depth / 4 = {}", d / 4.0),
+            ));
+        }
+        if self.kind == PaddleKind::Flap && self.drive == Drive::Regular(PaddleOrder::Second) {
+            return Err(ConfigError::Invalid {
+                field: "wave.order".into(),
+                reason: "the Madsen second-order correction is implemented for pistons only".into(),
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,35 @@
+//! The numerical wave tank of the seed's chapter 4 (Tables 4.1-4.2) as a scene built in a few
+//! lines: a piston or flap wavemaker at `x = 0`, a flat bed extending behind the paddle, a
+//! damping zone or a sloped beach at the far end, free-surface gauges along the tank, and the
+//! regular-wave analysis of what the gauges record.
+//!
+//! Layout (REFERENCES.md section 2, seed Table 4.1), lengths in wavelengths `lambda` of the
+//! design wave unless given in metres: still-water depth `lambda` by default; paddle at
+//! `x = 0` (interface between the paddle particles and the fluid); the bed from `-10 H` behind
+//! the paddle to the end wall; damping from `3 lambda` to `5 lambda` (the end wall at
+//! `5 lambda`); gauges from `0.5 lambda` to `3 lambda`. In 3D the tank is a narrow flume of
+//! width `W` along the middle axis, with side walls or periodic across it; the same code builds
+//! both dimensions.
+//!
+//! ```
+//! use sphwave::tank::WaveTank;
+//! // A coarse 2D tank for H = 4 cm, T = 0.8 s waves in 0.3 m of water.
+//! let tank = WaveTank::<2>::regular(0.04, 0.8).unwrap()
+//!     .depth(0.3).unwrap()
+//!     .dp(0.02).unwrap()
+//!     .damping(2.0, 3.0, 10.0).unwrap();
+//! let scene = tank.build::<f64>().unwrap();
+//! assert!(scene.particles.fluid_count() > 1000);
+//! assert!((scene.wave.wavelength() - 0.95).abs() < 0.01);
+//! ```
+
+mod analysis;
+mod config;
+mod geometry;
+mod scene;
+
+pub use analysis::{
+    HarmonicReport, Harmonics, Reflection, harmonic, reflection_least_squares, regular_report,
+};
+pub use config::{Absorber, Drive, Sides, WaveTank};
+pub use scene::TankScene;

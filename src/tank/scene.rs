@@ -1,0 +1,259 @@
+//! A built wave tank: particles, domain, wavemaker motion, absorber, gauges and the design
+//! wave, ready to become a solver.
+
+use super::config::{Absorber, Drive, WaveTank};
+use super::geometry::{Layout, generate};
+use crate::error::ConfigError;
+use crate::integrator::Integrator;
+use crate::kernel::Kernel;
+use crate::neighbours::Axis;
+use crate::particles::Particles;
+use crate::physics::{DensityDiffusion, Tait, Viscosity};
+use crate::probe::SurfaceGauge;
+use crate::real::Real;
+use crate::solver::{
+    BoundaryMethod, DampingZone, Motion, Rotation, SeriesTranslation, Slip, SolverBuilder,
+};
+use crate::wave::dispersion::LinearWave;
+use crate::wave::motion_file::MotionSeries;
+use crate::wave::paddle::{PaddleConfig, PaddleKind};
+
+/// Samples per design period of the generated paddle signal (linear interpolation between
+/// samples: relative position error `(2 pi / 400)^2 / 8 = 3e-5`).
+const SIGNAL_SAMPLES_PER_PERIOD: f64 = 400.0;
+
+/// A built tank. Turn it into a solver with [`TankScene::solver_builder`]; the gauges, the
+/// design wave and the paddle signal stay here for the analysis.
+pub struct TankScene<T: Real, const D: usize> {
+    /// Fluid, bed, walls, beach and paddle particles (paddle: moving boundary, motion 0).
+    pub particles: Particles<T, D>,
+    /// The solver domain (x bounded from behind the paddle to past the end wall, y periodic or
+    /// bounded in 3D, z from below the bed to above the walls).
+    pub domain: [Axis<f64>; D],
+    /// Smoothing length (m).
+    pub h: f64,
+    /// Particle spacing (m).
+    pub dp: f64,
+    /// Equation of state (`c0 = coefsound sqrt(g d)`).
+    pub eos: Tait,
+    /// Gravity (m/s^2), along `-z`.
+    pub g: f64,
+    /// Still-water depth (m).
+    pub depth: f64,
+    /// The design wave (period, wavenumber, wavelength).
+    pub wave: LinearWave,
+    /// The design height (m).
+    pub height: f64,
+    /// The paddle geometry and transfer (target at [`WaveTank::target_x`]).
+    pub paddle: PaddleConfig,
+    /// The paddle displacement signal (m against s; at the still water level for a flap).
+    pub signal: MotionSeries,
+    /// The damping zone, if the absorber is one.
+    pub damping: Option<DampingZone>,
+    /// Positions of the free-surface gauges (m from the paddle).
+    pub gauge_x: Vec<f64>,
+    /// The free-surface gauges, kernel-sum threshold [`WaveTank::gauge_threshold`]: 0.5 by
+    /// default in both dimensions, not DualSPHysics's 0.4 in 2D, because for a flat surface the
+    /// kernel sum of a half-space is exactly 1/2 at the surface (by the kernel's symmetry), so
+    /// 0.5 reads still water without bias (`tests/tank_regular.rs` measures it), while 0.4
+    /// reads 0.19-0.25 dp high (`tests/probe_surface_gauge.rs`).
+    pub gauges: Vec<SurfaceGauge<D>>,
+    /// x of the end wall (m).
+    pub length: f64,
+    motion: Option<Box<dyn Motion<D>>>,
+}
+
+impl<const D: usize> WaveTank<D> {
+    /// Builds the particles, the paddle motion, the absorber and the gauges.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the field that makes the tank impossible (e.g. `numerics.dp`
+    /// too coarse for the depth, a gauge beyond the end wall).
+    pub fn build<T: Real>(&self) -> Result<TankScene<T, D>, ConfigError> {
+        self.validate()?;
+        let depth = self.resolved_depth()?;
+        let wave = self.design_wave()?;
+        let lambda = wave.wavelength();
+        let dp = self.resolved_dp();
+        let h = self.smoothing_length();
+        let eos = Tait::from_coefsound(self.coefsound, self.g, depth, self.rho0, self.gamma)?;
+        let target_x = match self.drive {
+            Drive::Components(_) => self.target_x,
+            _ => 0.0,
+        };
+        let paddle = PaddleConfig::new(self.kind, depth, 0.0, target_x)?
+            .with_gravity(self.g)?
+            .with_ramp(self.ramp_periods * self.period)?;
+        let signal = self.signal(&paddle)?;
+        let stroke = signal.position().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let freeboard = self
+            .freeboard
+            .unwrap_or((2.0 * self.height).max(0.2 * depth));
+        let (length, damping, beach) = match self.absorber {
+            Absorber::None => (5.0 * lambda, None, None),
+            Absorber::Damping { start, end, beta } => (
+                end * lambda,
+                Some(DampingZone::new(start * lambda, end * lambda, beta)?),
+                None,
+            ),
+            Absorber::Beach { toe, slope } => {
+                let x_toe = toe * lambda;
+                (
+                    x_toe + (depth + freeboard) / slope,
+                    None,
+                    Some((x_toe, slope)),
+                )
+            }
+        };
+        for (i, &x) in self.gauges.iter().enumerate() {
+            if x * lambda >= length {
+                return Err(ConfigError::out_of_range(
+                    format!("gauges[{i}]"),
+                    x,
+                    format!("< the end wall at {} wavelengths", length / lambda),
+                ));
+            }
+        }
+        let support = self.support * h;
+        let layers = crate::scene::boundary_layers(support, dp);
+        let wall = layers as f64 * dp;
+        let back = self
+            .back
+            .unwrap_or((10.0 * self.height).max(stroke + 2.0 * wall));
+        let layout = Layout {
+            dp,
+            layers,
+            depth,
+            length,
+            back,
+            top: depth + freeboard,
+            width: self.width,
+            sides: self.sides,
+            beach,
+            rho0: self.rho0,
+            g: self.g,
+        };
+        let (particles, domain) = generate::<T, D>(&layout, &eos)?;
+        let gauge_x: Vec<f64> = self.gauges.iter().map(|x| x * lambda).collect();
+        let gauges = gauge_x
+            .iter()
+            .map(|&x| {
+                let mut at = [0.0; D];
+                at[0] = x;
+                if D == 3 {
+                    at[1] = 0.5 * self.width;
+                }
+                SurfaceGauge::new(
+                    at,
+                    0.5 * depth,
+                    depth + freeboard,
+                    0.5 * dp,
+                    self.gauge_threshold,
+                )
+            })
+            .collect::<Result<_, _>>()?;
+        let motion = paddle_motion::<D>(self.kind, &signal, depth)?;
+        Ok(TankScene {
+            particles,
+            domain,
+            h,
+            dp,
+            eos,
+            g: self.g,
+            depth,
+            wave,
+            height: self.height,
+            paddle,
+            signal,
+            damping,
+            gauge_x,
+            gauges,
+            length,
+            motion: Some(motion),
+        })
+    }
+
+    fn signal(&self, paddle: &PaddleConfig) -> Result<MotionSeries, ConfigError> {
+        let dt = match &self.drive {
+            Drive::Components(c) => {
+                let f_max = c.iter().fold(1.0 / self.period, |m, c| m.max(c.frequency));
+                1.0 / (f_max * SIGNAL_SAMPLES_PER_PERIOD)
+            }
+            _ => self.period / SIGNAL_SAMPLES_PER_PERIOD,
+        };
+        let n = (self.duration / dt).ceil() as usize;
+        let times: Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
+        match &self.drive {
+            Drive::Regular(order) => {
+                paddle.regular_signal(self.height, self.period, 0.0, *order, &times)
+            }
+            Drive::Components(c) => paddle.irregular_signal(c, &times),
+            Drive::Series(s) => Ok(s.clone()),
+        }
+    }
+}
+
+/// The wavemaker motion: a translation along x (piston) or a rotation about the hinge at the
+/// bed below the paddle (flap, angle `-atan(X / depth)`, positive displacement into the
+/// tank).
+fn paddle_motion<const D: usize>(
+    kind: PaddleKind,
+    signal: &MotionSeries,
+    depth: f64,
+) -> Result<Box<dyn Motion<D>>, ConfigError> {
+    let series = SeriesTranslation::new(signal.clone(), 0)?;
+    Ok(match kind {
+        PaddleKind::Piston => Box::new(series),
+        PaddleKind::Flap => {
+            let s2 = series.clone();
+            let angle = move |t: f64| -(s2.displacement_at(t) / depth).atan();
+            let rate = move |t: f64| {
+                let q = series.displacement_at(t) / depth;
+                -series.speed_at(t) / depth / (1.0 + q * q)
+            };
+            Box::new(Rotation::new(0.0, 0.0, angle, rate))
+        }
+    })
+}
+
+impl<T: Real, const D: usize> TankScene<T, D> {
+    /// A solver builder holding the particles, gravity, the paddle motion, the damping zone
+    /// and mDBC no-slip walls (seed Table 4.2); choose kernel, viscosity, diffusion and
+    /// integrator by the solver type, and adjust the rest on the builder. Takes the particles
+    /// and the motion out of the scene (call once; a second call is an error).
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming `scene` when called twice.
+    pub fn solver_builder<K, V, I, F>(
+        &mut self,
+    ) -> Result<SolverBuilder<D, K, V, I, F, T>, ConfigError>
+    where
+        K: Kernel,
+        V: Viscosity + Default,
+        I: Integrator + Default,
+        F: DensityDiffusion + Default,
+    {
+        let motion = self.motion.take().ok_or_else(|| ConfigError::Invalid {
+            field: "scene".into(),
+            reason: "the particles were already handed to a solver".into(),
+        })?;
+        let particles = std::mem::take(&mut self.particles);
+        let mut gravity = [0.0; D];
+        gravity[D - 1] = -self.g;
+        let mut b = SolverBuilder::new(particles, self.h, self.eos, self.domain)
+            .gravity(gravity)
+            .motion(motion)
+            .boundary(BoundaryMethod::Mdbc(Slip::NoSlip));
+        if let Some(z) = self.damping {
+            b = b.damping(z);
+        }
+        Ok(b)
+    }
+
+    /// The Airy target elevation phase (rad, convention `a cos(omega t + phi)`) of the design
+    /// wave at `x` (m): the paddle signal puts phase 0 at the paddle's target point, so
+    /// `phi(x) = -k (x - x_target)`.
+    pub fn target_phase(&self, x: f64) -> f64 {
+        crate::wave::wrap_phase(-self.wave.k() * (x - self.paddle.x_target()))
+    }
+}
