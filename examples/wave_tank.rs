@@ -39,6 +39,9 @@ fn run<V: Viscosity + Default>(
     if dbc {
         b = b.boundary(BoundaryMethod::Dbc);
     }
+    if std::env::args().any(|a| a == "--wall-velocity") {
+        b = b.boundary(BoundaryMethod::Mdbc(sphwave::solver::Slip::WallVelocity));
+    }
     let mut s: Solver<2, WendlandC2, V> = b.build()?;
     let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth)?;
     for (x, g) in scene.gauge_x.iter().zip(&scene.gauges) {

@@ -139,6 +139,12 @@ impl<const D: usize> WaveTank<D> {
         })
     }
 
+    /// Replaces what drives the paddle.
+    pub fn drive(mut self, drive: Drive) -> Self {
+        self.drive = drive;
+        self
+    }
+
     /// A flap hinged at the bed below the paddle instead of a piston.
     pub fn flap(mut self) -> Self {
         self.kind = PaddleKind::Flap;

@@ -25,6 +25,7 @@
 
 mod analysis;
 mod config;
+mod flume;
 mod geometry;
 mod scene;
 
@@ -32,4 +33,5 @@ pub use analysis::{
     HarmonicReport, Harmonics, Reflection, harmonic, reflection_least_squares, regular_report,
 };
 pub use config::{Absorber, Drive, Sides, WaveTank};
+pub use flume::SphFlume;
 pub use scene::TankScene;

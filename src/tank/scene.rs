@@ -71,10 +71,13 @@ impl<const D: usize> WaveTank<D> {
     /// too coarse for the depth, a gauge beyond the end wall).
     pub fn build<T: Real>(&self) -> Result<TankScene<T, D>, ConfigError> {
         self.validate()?;
-        let depth = self.resolved_depth()?;
-        let wave = self.design_wave()?;
-        let lambda = wave.wavelength();
         let dp = self.resolved_dp();
+        // Every length that meets the lattice is a whole number of spacings, so that fluid and
+        // boundary particles are exactly dp apart at every wall; the depth is the lattice's.
+        let on_lattice = |x: f64| (x / dp).round().max(1.0) * dp;
+        let depth = on_lattice(self.resolved_depth()?);
+        let wave = LinearWave::from_period(self.period, depth, self.g)?;
+        let lambda = wave.wavelength();
         let h = self.smoothing_length();
         let eos = Tait::from_coefsound(self.coefsound, self.g, depth, self.rho0, self.gamma)?;
         let target_x = match self.drive {
@@ -120,14 +123,15 @@ impl<const D: usize> WaveTank<D> {
         let back = self
             .back
             .unwrap_or((10.0 * self.height).max(stroke + 2.0 * wall));
+        let (length, back) = (on_lattice(length), (back / dp).ceil() * dp);
         let layout = Layout {
             dp,
             layers,
             depth,
             length,
             back,
-            top: depth + freeboard,
-            width: self.width,
+            top: on_lattice(depth + freeboard),
+            width: if D == 3 { on_lattice(self.width) } else { 0.0 },
             sides: self.sides,
             beach,
             rho0: self.rho0,
@@ -141,7 +145,7 @@ impl<const D: usize> WaveTank<D> {
                 let mut at = [0.0; D];
                 at[0] = x;
                 if D == 3 {
-                    at[1] = 0.5 * self.width;
+                    at[1] = 0.5 * layout.width;
                 }
                 SurfaceGauge::new(
                     at,
@@ -218,7 +222,10 @@ fn paddle_motion<const D: usize>(
 
 impl<T: Real, const D: usize> TankScene<T, D> {
     /// A solver builder holding the particles, gravity, the paddle motion, the damping zone
-    /// and mDBC no-slip walls (seed Table 4.2); choose kernel, viscosity, diffusion and
+    /// and mDBC walls with the wall velocity (English et al. 2022's formulation, DualSPHysics's
+    /// default `SlipMode = 1`; the seed's Table 4.2 uses no-slip, which at this crate's
+    /// coarse CI resolutions drove the fluid at the paddle-bed corner below the density floor
+    /// within a few periods, see CHANGELOG); choose kernel, viscosity, diffusion and
     /// integrator by the solver type, and adjust the rest on the builder. Takes the particles
     /// and the motion out of the scene (call once; a second call is an error).
     ///
@@ -243,7 +250,7 @@ impl<T: Real, const D: usize> TankScene<T, D> {
         let mut b = SolverBuilder::new(particles, self.h, self.eos, self.domain)
             .gravity(gravity)
             .motion(motion)
-            .boundary(BoundaryMethod::Mdbc(Slip::NoSlip));
+            .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity));
         if let Some(z) = self.damping {
             b = b.damping(z);
         }

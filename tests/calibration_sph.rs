@@ -1,0 +1,102 @@
+//! Calibration against the SPH wave tank itself (`tank::SphFlume`) at CI resolution
+//! (T = 0.8 s in 0.3 m, dp = 0.02 m, coefsound 10, mDBC, damping from 2 to 3 wavelengths):
+//! - regular waves, H = 4 cm at one wavelength: converges to 5 % within 4 iterations (the
+//!   seed reports 2-3);
+//! - a short focused group (band 1.0-1.6 Hz, crest 3 cm at t = 5 s at one peak wavelength):
+//!   the amplitude and phase errors of the dominant components fall over the first three
+//!   iterations.
+
+use sphwave::calibration::{
+    CalibrationError, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,
+    calibrate_irregular, calibrate_regular,
+};
+use sphwave::integrator::Symplectic;
+use sphwave::kernel::WendlandC2;
+use sphwave::physics::{Fourtakas, Laminar};
+use sphwave::tank::{SphFlume, WaveTank};
+use sphwave::wave::synthesis::Band;
+use sphwave::wave::{JonswapNormalisation, Spectrum};
+
+type Flume2 = SphFlume<2, WendlandC2, Laminar, Symplectic, Fourtakas>;
+
+fn flume(control_over_lambda: f64) -> Flume2 {
+    let tank = WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(2.0, 3.0, 10.0)
+        .unwrap();
+    let lambda = tank.build::<f64>().unwrap().wave.wavelength();
+    SphFlume::new(
+        tank,
+        control_over_lambda * lambda,
+        Laminar::new(1e-6).unwrap(),
+        Fourtakas::new(0.1).unwrap(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn regular_wave_converges_to_five_percent_within_four_iterations() {
+    let mut f = flume(1.0);
+    let target = RegularTarget::new(0.04, 0.8, 0.0).unwrap();
+    // 7 periods; the stationary window is the last 3 (front and ramp past the control point
+    // by t = 3 s).
+    let mut cfg = RegularConfig::new(5.6, 0.02);
+    cfg.window_start = 3.2;
+    cfg.max_iterations = 4;
+    let result = calibrate_regular(&mut f, &target, &cfg).unwrap();
+    let errors = result.history.amplitude_errors();
+    println!(
+        "regular: {} iterations, height errors {errors:?}, input height {:.4} m for a 0.04 m target",
+        result.iterations(),
+        result.input_height()
+    );
+    for r in f.runs() {
+        println!(
+            "  run: {} steps, {:.1} s, {:.3e} particle-steps/s",
+            r.steps,
+            r.wall_s,
+            r.particle_steps_per_s()
+        );
+    }
+    assert!(result.iterations() <= 4);
+    assert!(result.last().amplitude_error < 0.05);
+}
+
+#[test]
+fn focused_group_errors_fall_over_the_first_iterations() {
+    let mut f = flume(1.0);
+    let group = FocusedGroup {
+        spectrum: Spectrum::jonswap(0.04, 1.25, 3.3, JonswapNormalisation::Goda).unwrap(),
+        band: Band::new(1.0, 1.6).unwrap(),
+        crest: 0.03,
+        t_focus: 5.0,
+        duration: 8.0,
+        dt: 0.02,
+        bound_waves: true,
+    };
+    let target = group
+        .record(sphwave::calibration::Flume::paddle(&f))
+        .unwrap();
+    let mut cfg = IrregularConfig::new(Band::new(1.0, 1.6).unwrap());
+    cfg.max_iterations = 3;
+    let history = match calibrate_irregular(&mut f, &target, &cfg) {
+        Ok(r) => r.history,
+        Err(CalibrationError::NotConverged { history, .. }) => *history,
+        Err(e) => panic!("{e}"),
+    };
+    let (a, p) = (history.amplitude_errors(), history.phase_errors());
+    println!("irregular: amplitude errors {a:?}, phase errors {p:?} rad");
+    assert!(a.len() >= 2);
+    let last = a.len() - 1;
+    assert!(a[last] < a[0], "amplitude errors {a:?}");
+    assert!(
+        p[last] < p[0] || p[last] < std::f64::consts::PI / 18.0,
+        "phase errors {p:?}"
+    );
+}

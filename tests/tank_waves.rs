@@ -1,0 +1,194 @@
+//! Regular waves in the 2D numerical wave tank at CI resolution (H/dp = 2, kh = 2, 8 periods,
+//! coefsound 10; Wendland C2, laminar 1e-6 m^2/s, Fourtakas 0.1, Symplectic, mDBC), against
+//! linear (Biesel/Airy) theory:
+//! - piston: first-harmonic height at 1.5 wavelengths within 10 % of the target, phase error
+//!   stated (asserted below 0.5 rad), reflection coefficient below 10 % with the damping zone;
+//! - flap driven from a motion file written to disk and read back: first harmonic at one
+//!   wavelength within 10 %; a motion-file piston moves exactly as the built-in signal;
+//! - hard case: H/lambda = 1/10 at H/dp = 4.8 for 10 periods without blow-up.
+//!
+//! The analysis window is the last 3 periods: the wave front (group velocity 0.69 m/s) and the
+//! two-period ramp have passed 1.75 wavelengths by t = 3.7 s.
+
+use sphwave::integrator::Symplectic;
+use sphwave::kernel::WendlandC2;
+use sphwave::physics::{Fourtakas, Laminar};
+use sphwave::probe::GaugeRecorder;
+use sphwave::solver::Solver;
+use sphwave::tank::{
+    Drive, HarmonicReport, TankScene, WaveTank, reflection_least_squares, regular_report,
+};
+use sphwave::wave::{MotionSeries, PaddleConfig, PaddleKind, PaddleOrder};
+
+type Tank2 = Solver<2, WendlandC2, Laminar, Symplectic, Fourtakas>;
+
+/// The CI tank: T = 0.8 s in 0.3 m (lambda = 0.96 m, kh = 1.96), dp = 0.02 m, damping from
+/// 2 to 3 wavelengths.
+fn ci_tank(height: f64) -> WaveTank<2> {
+    WaveTank::<2>::regular(height, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(2.0, 3.0, 10.0)
+        .unwrap()
+        .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
+        .unwrap()
+}
+
+fn solver(scene: &mut TankScene<f64, 2>) -> Tank2 {
+    scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Laminar::new(1e-6).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .build()
+        .unwrap()
+}
+
+/// Runs `periods` periods and returns the per-gauge report over the last 3 periods.
+fn run(tank: WaveTank<2>, periods: f64) -> (TankScene<f64, 2>, Vec<HarmonicReport>) {
+    let period = tank.period();
+    let mut scene = tank
+        .duration(periods * period + 1.0)
+        .unwrap()
+        .build()
+        .unwrap();
+    let mut s = solver(&mut scene);
+    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth).unwrap();
+    for (i, g) in scene.gauges.iter().enumerate() {
+        rec.add_surface(format!("g{i}"), g.clone());
+    }
+    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))
+        .unwrap();
+    let st = s.stats();
+    println!(
+        "particles {} steps {} wall {:.1} s, {:.3e} particle-steps/s",
+        s.particles().len(),
+        st.steps,
+        st.wall_s,
+        st.particle_steps_per_s()
+    );
+    let cols: Vec<&[f64]> = (0..scene.gauges.len())
+        .map(|i| rec.column(i).unwrap())
+        .collect();
+    let rep = regular_report(
+        &scene.wave,
+        scene.height,
+        scene.paddle.x_target(),
+        &scene.gauge_x,
+        &cols,
+        rec.interval(),
+        0.0,
+        3.0,
+    )
+    .unwrap();
+    for r in &rep {
+        println!(
+            "x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad, second harmonic / Stokes-2 {:.2}",
+            r.x_over_lambda, r.amp_ratio, r.phase_error, r.second_ratio
+        );
+    }
+    (scene, rep)
+}
+
+fn at(rep: &[HarmonicReport], x_over_lambda: f64) -> HarmonicReport {
+    *rep.iter()
+        .find(|r| (r.x_over_lambda - x_over_lambda).abs() < 1e-9)
+        .unwrap()
+}
+
+#[test]
+fn piston_height_phase_and_reflection() {
+    let (scene, rep) = run(ci_tank(0.04), 8.0);
+    let r = at(&rep, 1.5);
+    assert!(
+        (r.amp_ratio - 1.0).abs() < 0.10,
+        "height at 1.5 wavelengths: {:.3} of the target",
+        r.amp_ratio
+    );
+    assert!(
+        r.phase_error.abs() < 0.5,
+        "phase error {:.3} rad",
+        r.phase_error
+    );
+    // Incident/reflected separation over the gauges from 1 to 1.75 wavelengths.
+    let h: Vec<_> = rep[1..].iter().map(|r| r.harmonics).collect();
+    let refl = reflection_least_squares(scene.wave.k(), &scene.gauge_x[1..], &h).unwrap();
+    println!(
+        "reflection: incident {:.4} m, reflected {:.4} m, Kr = {:.3}",
+        refl.incident, refl.reflected, refl.coefficient
+    );
+    assert!(refl.coefficient < 0.10, "Kr = {:.3}", refl.coefficient);
+}
+
+#[test]
+fn flap_from_a_motion_file() {
+    // The flap's Biesel signal, written as a DualSPHysics-style motion file and read back.
+    let depth = ci_tank(0.04).build::<f64>().unwrap().depth;
+    let cfg = PaddleConfig::new(PaddleKind::Flap, depth, 0.0, 0.0)
+        .unwrap()
+        .with_ramp(1.6)
+        .unwrap();
+    let times: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.004).collect();
+    let signal = cfg
+        .regular_signal(0.04, 0.8, 0.0, PaddleOrder::First, &times)
+        .unwrap();
+    let path = std::env::temp_dir().join(format!("sphwave_flap_{}.txt", std::process::id()));
+    signal.write_file(&path).unwrap();
+    let read = MotionSeries::read_file(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    let tank = ci_tank(0.04)
+        .flap()
+        .drive(Drive::Series(read))
+        .gauges(&[0.5, 1.0])
+        .unwrap();
+    let (_, rep) = run(tank, 7.0);
+    let r = at(&rep, 1.0);
+    assert!(
+        (r.amp_ratio - 1.0).abs() < 0.10,
+        "flap height at one wavelength: {:.3} of the target",
+        r.amp_ratio
+    );
+}
+
+#[test]
+fn motion_file_piston_moves_as_the_built_in_signal() {
+    let built_in = ci_tank(0.04).duration(2.0).unwrap();
+    let mut a = built_in.build::<f64>().unwrap();
+    let series = a.signal.clone();
+    let mut b = built_in
+        .drive(Drive::Series(series))
+        .build::<f64>()
+        .unwrap();
+    let (mut sa, mut sb) = (solver(&mut a), solver(&mut b));
+    for _ in 0..30 {
+        sa.step().unwrap();
+        sb.step().unwrap();
+    }
+    assert_eq!(sa.particles().pos, sb.particles().pos);
+}
+
+#[test]
+fn steep_wave_runs_ten_periods_without_blow_up() {
+    // H / lambda = 1/10 (lambda = 0.961 m), H/dp = 4.8; shorter tank, one gauge.
+    let tank = WaveTank::<2>::regular(0.0961, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(1.5, 2.5, 10.0)
+        .unwrap()
+        .gauges(&[1.0])
+        .unwrap();
+    let (_, rep) = run(tank, 10.0);
+    // It ran (no blow-up error) and made a wave of the right order.
+    let r = at(&rep, 1.0);
+    assert!(r.amp_ratio > 0.6 && r.amp_ratio < 1.3, "{:.3}", r.amp_ratio);
+}
