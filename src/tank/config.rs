@@ -7,6 +7,11 @@ use crate::wave::paddle::{PaddleKind, PaddleOrder};
 use crate::wave::synthesis::Component;
 use crate::wave::{G, require_finite};
 
+/// The default gauge positions (wavelengths from the paddle), seed Table 4.1 with 1.25 and
+/// 1.75 added so that incident and reflected waves can be separated (spacings of half a
+/// wavelength alone cannot, see [`crate::tank::reflection_least_squares`]).
+pub const DEFAULT_GAUGES: [f64; 8] = [0.5, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0];
+
 /// What drives the paddle.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Drive {
@@ -74,7 +79,7 @@ pub struct WaveTank<const D: usize> {
     pub(super) rho0: f64,
     pub(super) g: f64,
     pub(super) absorber: Absorber,
-    pub(super) gauges: Vec<f64>,
+    pub(super) gauges: Option<Vec<f64>>,
     pub(super) gauge_threshold: f64,
     pub(super) target_x: f64,
     pub(super) ramp_periods: f64,
@@ -126,7 +131,7 @@ impl<const D: usize> WaveTank<D> {
                 end: 5.0,
                 beta: 5.0,
             },
-            gauges: vec![0.5, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0],
+            gauges: None,
             gauge_threshold: 0.5,
             target_x: 0.0,
             ramp_periods: 2.0,
@@ -282,7 +287,8 @@ impl<const D: usize> WaveTank<D> {
         self.absorber(Absorber::Beach { toe, slope })
     }
 
-    /// Free-surface gauge positions, in wavelengths from the paddle.
+    /// Free-surface gauge positions, in wavelengths from the paddle (default:
+    /// [`DEFAULT_GAUGES`] up to the start of the absorber).
     ///
     /// # Errors
     /// [`ConfigError`] naming `gauges[i]` (finite and > 0).
@@ -290,7 +296,7 @@ impl<const D: usize> WaveTank<D> {
         for (i, &x) in x_over_lambda.iter().enumerate() {
             require_positive(&format!("gauges[{i}]"), x)?;
         }
-        self.gauges = x_over_lambda.to_vec();
+        self.gauges = Some(x_over_lambda.to_vec());
         Ok(self)
     }
 
@@ -392,6 +398,21 @@ impl<const D: usize> WaveTank<D> {
         require_positive("g", g)?;
         self.g = g;
         Ok(self)
+    }
+
+    /// The gauge positions (wavelengths): given, or the defaults before the absorber.
+    pub fn resolved_gauges(&self) -> Vec<f64> {
+        match &self.gauges {
+            Some(g) => g.clone(),
+            None => {
+                let limit = match self.absorber {
+                    Absorber::None => 5.0,
+                    Absorber::Damping { start, .. } => start,
+                    Absorber::Beach { toe, .. } => toe,
+                };
+                DEFAULT_GAUGES.into_iter().filter(|&x| x <= limit).collect()
+            }
+        }
     }
 
     /// The design height (m).

@@ -32,6 +32,6 @@ mod scene;
 pub use analysis::{
     HarmonicReport, Harmonics, Reflection, harmonic, reflection_least_squares, regular_report,
 };
-pub use config::{Absorber, Drive, Sides, WaveTank};
+pub use config::{Absorber, DEFAULT_GAUGES, Drive, Sides, WaveTank};
 pub use flume::SphFlume;
 pub use scene::TankScene;

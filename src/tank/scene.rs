@@ -108,7 +108,8 @@ impl<const D: usize> WaveTank<D> {
                 )
             }
         };
-        for (i, &x) in self.gauges.iter().enumerate() {
+        let gauges = self.resolved_gauges();
+        for (i, &x) in gauges.iter().enumerate() {
             if x * lambda >= length {
                 return Err(ConfigError::out_of_range(
                     format!("gauges[{i}]"),
@@ -138,7 +139,7 @@ impl<const D: usize> WaveTank<D> {
             g: self.g,
         };
         let (particles, domain) = generate::<T, D>(&layout, &eos)?;
-        let gauge_x: Vec<f64> = self.gauges.iter().map(|x| x * lambda).collect();
+        let gauge_x: Vec<f64> = gauges.iter().map(|x| x * lambda).collect();
         let gauges = gauge_x
             .iter()
             .map(|&x| {
