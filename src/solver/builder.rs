@@ -1,6 +1,6 @@
 //! Building a [`Solver`]: parameters, validation, buffers.
 
-use super::{BoundaryMethod, DampingZone, Motion, RunStats, Solver};
+use super::{BoundaryMethod, DampingZone, Motion, RunStats, Shifting, Solver};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::integrator::Integrator;
@@ -46,6 +46,7 @@ pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
     motions: Vec<Box<dyn Motion<D>>>,
     boundary: BoundaryMethod,
     damping: Vec<DampingZone>,
+    shifting: Option<Shifting>,
     _k: std::marker::PhantomData<K>,
 }
 
@@ -76,6 +77,7 @@ impl<
             motions: Vec::new(),
             boundary: BoundaryMethod::Dbc,
             damping: Vec::new(),
+            shifting: None,
             _k: std::marker::PhantomData,
         }
     }
@@ -135,6 +137,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Adds a damping zone along the first axis (seed eq. 4.4).
     pub fn damping(mut self, zone: DampingZone) -> Self {
         self.damping.push(zone);
+        self
+    }
+
+    /// Turns particle shifting on (Lind et al. 2012; off by default). Its buffers are
+    /// allocated here, once; the pass runs at the end of every step (see
+    /// [`Solver::apply_shifting`]).
+    pub fn shifting(mut self, shifting: Shifting) -> Self {
+        self.shifting = Some(shifting);
         self
     }
 
@@ -262,6 +272,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             hydro_coef: rho0 * g_abs / self.eos.b(),
         };
         self.diff.validate(&env64, K::SUPPORT * self.h)?;
+        if let Some(s) = &self.shifting {
+            s.validate(D)?;
+        }
         Ok(Solver {
             kernel,
             visc: self.visc,
@@ -288,6 +301,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             } else {
                 Vec::new()
             },
+            shifting: self
+                .shifting
+                .map(|s| super::shifting::ShiftState::new(s, n)),
             cfl: self.cfl,
             dt_min: self.dt_min,
             density_band: (T::lit(lo), T::lit(hi)),

@@ -7,6 +7,10 @@
 //!
 //! Conventions: the last axis is vertical (y in 2D, z in 3D); gravity is a vector.
 //!
+//! Particle shifting (Lind et al. 2012; [`Shifting`], off by default) is a separate
+//! gather-only pass at the end of each step, after the integrator (see
+//! [`Solver::apply_shifting`]); without it no shifting code runs and no buffer exists.
+//!
 //! Blow-up policy: after every step each particle is checked (position and velocity finite,
 //! density finite and inside the band, 700-1300 kg/m^3 by default as DualSPHysics's
 //! `RhopOutMin/Max`, fluid inside a bounded domain). Unlike DualSPHysics, which excludes such
@@ -23,6 +27,7 @@ mod interaction;
 pub use interaction::set_baseline_simd_only;
 mod motion;
 pub mod presets;
+mod shifting;
 mod stats;
 
 pub use boundary::{BoundaryMethod, MDBC_DETERMINANT_LIMIT, Slip};
@@ -30,6 +35,7 @@ pub use builder::SolverBuilder;
 pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
 pub use motion::{Motion, Rotation, SeriesTranslation, Translation};
+pub use shifting::{ShiftMode, Shifting};
 pub use stats::RunStats;
 
 use crate::dim::Vector;
@@ -74,6 +80,7 @@ pub struct Solver<
     boundary: BoundaryMethod,
     mdbc_rho: Vec<T>,
     vel_int: Vec<Vector<T, D>>,
+    shifting: Option<shifting::ShiftState<T, D>>,
     cfl: f64,
     dt_min: f64,
     density_band: (T, T),
@@ -104,6 +111,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 dt,
                 dt_min: self.dt_min,
             });
+        }
+        if self.shifting.is_some() {
+            self.apply_shifting(dt);
         }
         self.apply_damping(dt);
         self.wrap_periodic();
@@ -210,6 +220,48 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self.compute_rates(true)
     }
 
+    /// The shifting options, if shifting is on.
+    pub fn shifting(&self) -> Option<&Shifting> {
+        self.shifting.as_ref().map(|s| &s.config)
+    }
+
+    /// The displacement (m) each particle received from the last shifting pass, in the
+    /// current particle order (valid until the next step re-sorts); zero for boundary
+    /// particles; empty when shifting is off.
+    pub fn shift_displacements(&self) -> &[Vector<T, D>] {
+        self.shifting.as_ref().map_or(&[], |s| &s.shift)
+    }
+
+    /// The position divergence `div r_a = -sum_b (m_b/rho_b) r_ab . grad_a W_ab` of the last
+    /// shifting pass (about the dimension inside the fluid, about half of it at a free
+    /// surface), in the current particle order; zero for boundary particles; empty when
+    /// shifting is off.
+    pub fn position_divergence(&self) -> &[T] {
+        self.shifting.as_ref().map_or(&[], |s| &s.div_r)
+    }
+
+    /// One particle-shifting pass for a step of `dt` (s) at the current state (see
+    /// [`Shifting`]): rebuilds the neighbour grid on the current positions (no re-sort, no
+    /// allocation), computes `grad C` and `div r` of every fluid particle and displaces the
+    /// fluid particles. Only positions change. Does nothing when shifting is off.
+    ///
+    /// Each step calls it once, after the integrator has finished (positions and
+    /// velocities at `t^(n+1)`, moving boundaries at their `t^(n+1)` place) and before the
+    /// damping zones. Why there, and not inside the integrators: it then works alike for
+    /// every [`Integrator`] (Symplectic: after the corrector's position update, where
+    /// DualSPHysics applies it; Verlet: after the step), the pair loop is left as it is, and a
+    /// run without shifting pays one `Option` test per step.
+    pub fn apply_shifting(&mut self, dt: f64) {
+        let Some(state) = self.shifting.as_mut() else {
+            return;
+        };
+        // The grid needs positions inside the periodic box (see `CellList`).
+        let dom = self.domain;
+        wrap_positions(&mut self.particles.pos, &dom);
+        self.cells.build(&self.particles.pos);
+        state.apply(&self.kernel, &self.cells, &mut self.particles, dt);
+    }
+
     /// Relaxes fluid velocities inside the damping zones after a step of `dt` (s).
     fn apply_damping(&mut self, dt: f64) {
         if self.damping.is_empty() {
@@ -234,19 +286,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     fn wrap_periodic(&mut self) {
         let dom = self.domain;
-        self.particles.pos.par_iter_mut().for_each(|x| {
-            for k in 0..D {
-                if let Axis::Periodic { lo, hi } = dom[k] {
-                    let len = hi - lo;
-                    while x[k] < lo {
-                        x[k] += len;
-                    }
-                    while x[k] >= hi {
-                        x[k] -= len;
-                    }
-                }
-            }
-        });
+        wrap_positions(&mut self.particles.pos, &dom);
     }
 
     /// The post-step checks; the first offending particle (lowest index) is reported.
@@ -302,6 +342,23 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             value,
         }
     }
+}
+
+/// Moves positions back into `[lo, hi)` along the periodic axes of `dom`.
+fn wrap_positions<T: Real, const D: usize>(pos: &mut [Vector<T, D>], dom: &[Axis<T>; D]) {
+    pos.par_iter_mut().for_each(|x| {
+        for k in 0..D {
+            if let Axis::Periodic { lo, hi } = dom[k] {
+                let len = hi - lo;
+                while x[k] < lo {
+                    x[k] += len;
+                }
+                while x[k] >= hi {
+                    x[k] -= len;
+                }
+            }
+        }
+    });
 }
 
 impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>

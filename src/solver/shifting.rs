@@ -1,0 +1,436 @@
+//! Particle shifting (Lind et al. 2012, J. Comput. Phys. 231, 1499-1523), with the
+//! free-surface treatment of DualSPHysics (`ShiftMode`, `ShiftTFS`).
+//!
+//! Fick's law moves particles down the gradient of the particle concentration `C` (seed
+//! eqs. 2.26-2.29; REFERENCES.md section 2):
+//!
+//! - concentration gradient (seed eq. 2.29): `grad C_a = sum_b (m_b/rho_b) grad_a W_ab`;
+//! - shift (seed eqs. 2.27-2.28): `dr_a = -D_s grad C_a`, `D_s = A h |v_a| dt`, `A = 2` by
+//!   default (the seed gives 1 to 6);
+//! - free-surface detection by the divergence of the position,
+//!   `div r_a = -sum_b (m_b/rho_b) r_ab . grad_a W_ab` (`r_ab = x_a - x_b`, so every term is
+//!   `-V_b r dW/dr >= 0`), which tends to the dimension `d` inside the fluid and falls to
+//!   about `d/2` at a free surface (half the support is empty). The shift is multiplied by
+//!   `s_a = clamp((div r_a - thr)/(d - thr), 0, 1)`: zero where `div r_a < thr` (default 1.5
+//!   in 2D, 2.75 in 3D: DualSPHysics `ShiftTFS`), growing linearly to 1 at `div r_a = d`;
+//! - each component of `dr_a` is clipped to `[-l, l]`, `l = 0.1 dp` by default
+//!   (DualSPHysics `RunShifting`).
+//!
+//! Only fluid particles move. With [`ShiftMode::Full`] (DualSPHysics `ShiftMode` 3, "full",
+//! the seed's Table 4.2) the sums run over fluid and boundary neighbours, so a wall lined with
+//! boundary particles looks like more fluid and a particle next to it is not drawn into it;
+//! with [`ShiftMode::FluidOnly`] boundary neighbours are left out (wall-adjacent particles then
+//! see about half a support of neighbours, `div r ~ d/2`, and the detection switches them off
+//! as it does at a free surface).
+//!
+//! Differences from DualSPHysics, on purpose: the scaling factor is clamped to at most 1
+//! (DualSPHysics lets it exceed 1 where `div r > d`, e.g. in a compressed cluster); the pass
+//! runs at the end of a step on the positions and velocities at `t^(n+1)` (as in Lind et al.,
+//! who shift after the advection step) where DualSPHysics sums `grad C` in the corrector's
+//! interaction, on the predictor (half-step) positions. See [`crate::solver::Solver`] for where
+//! the pass is called.
+
+// Index loops over the fixed dimension unroll.
+#![allow(clippy::needless_range_loop)]
+
+use crate::dim::Vector;
+use crate::error::ConfigError;
+use crate::kernel::{Kernel, KernelContext};
+use crate::neighbours::CellList;
+use crate::particles::Particles;
+use crate::real::Real;
+use rayon::prelude::*;
+
+/// Which neighbours enter the shifting sums `grad C` and `div r`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShiftMode {
+    /// Fluid and boundary neighbours (DualSPHysics `ShiftMode` 3, "full"; the default).
+    #[default]
+    Full,
+    /// Fluid neighbours only.
+    FluidOnly,
+}
+
+/// Particle-shifting options (Lind et al. 2012; seed eqs. 2.26-2.29; module docs give the
+/// formulas). Pass one to [`crate::solver::SolverBuilder::shifting`]; without it no shifting
+/// code runs.
+///
+/// ```
+/// use sphwave::solver::{ShiftMode, Shifting};
+/// let s = Shifting::new(0.01).unwrap();
+/// assert_eq!(s.coefficient(), 2.0);
+/// assert_eq!(s.threshold_for(2), 1.5);
+/// assert_eq!(s.threshold_for(3), 2.75);
+/// assert!((s.max_shift() - 0.001).abs() < 1e-15);
+/// let s = s.with_coefficient(3.0).unwrap().with_mode(ShiftMode::FluidOnly);
+/// assert_eq!(s.mode(), ShiftMode::FluidOnly);
+/// assert!(Shifting::new(0.01).unwrap().with_coefficient(-1.0).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shifting {
+    coefficient: f64,
+    threshold: Option<f64>,
+    max_shift: f64,
+    mode: ShiftMode,
+}
+
+impl Shifting {
+    /// The DualSPHysics defaults for particle spacing `dp` (m): `A = 2`, the per-dimension
+    /// free-surface threshold ([`Shifting::default_threshold`]), components clipped to
+    /// `0.1 dp`, [`ShiftMode::Full`].
+    ///
+    /// Errors: `dp` not finite and positive (field `shifting.dp`).
+    pub fn new(dp: f64) -> Result<Self, ConfigError> {
+        if !(dp.is_finite() && dp > 0.0) {
+            return Err(ConfigError::out_of_range(
+                "shifting.dp",
+                dp,
+                "finite and > 0",
+            ));
+        }
+        Self::custom(2.0, None, 0.1 * dp, ShiftMode::Full)
+    }
+
+    /// Every field given: the coefficient `A` (> 0), the free-surface threshold on `div r`
+    /// (`None`: the per-dimension default; otherwise `>= 0`, and below the dimension `d`,
+    /// which the builder checks), the clipping length per component (m, > 0) and the mode.
+    ///
+    /// Errors name the field: `shifting.coefficient`, `shifting.threshold`,
+    /// `shifting.max_shift`.
+    pub fn custom(
+        coefficient: f64,
+        threshold: Option<f64>,
+        max_shift: f64,
+        mode: ShiftMode,
+    ) -> Result<Self, ConfigError> {
+        if !(coefficient.is_finite() && coefficient > 0.0) {
+            return Err(ConfigError::out_of_range(
+                "shifting.coefficient",
+                coefficient,
+                "finite and > 0 (1 to 6 in the literature, 2 by default)",
+            ));
+        }
+        if let Some(t) = threshold {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(ConfigError::out_of_range(
+                    "shifting.threshold",
+                    t,
+                    "finite and >= 0 (and < the dimension)",
+                ));
+            }
+        }
+        if !(max_shift.is_finite() && max_shift > 0.0) {
+            return Err(ConfigError::out_of_range(
+                "shifting.max_shift",
+                max_shift,
+                "finite and > 0 (m; 0.1 dp by default)",
+            ));
+        }
+        Ok(Self {
+            coefficient,
+            threshold,
+            max_shift,
+            mode,
+        })
+    }
+
+    /// With coefficient `A` (> 0; error field `shifting.coefficient`).
+    pub fn with_coefficient(self, coefficient: f64) -> Result<Self, ConfigError> {
+        Self::custom(coefficient, self.threshold, self.max_shift, self.mode)
+    }
+
+    /// With the free-surface threshold on `div r` (`>= 0` and below the dimension; error
+    /// field `shifting.threshold`). A threshold of 0 keeps the linear scaling `div r / d` but
+    /// switches no particle off.
+    pub fn with_threshold(self, threshold: f64) -> Result<Self, ConfigError> {
+        Self::custom(self.coefficient, Some(threshold), self.max_shift, self.mode)
+    }
+
+    /// With the clipping length per component (m, > 0; error field `shifting.max_shift`).
+    pub fn with_max_shift(self, max_shift: f64) -> Result<Self, ConfigError> {
+        Self::custom(self.coefficient, self.threshold, max_shift, self.mode)
+    }
+
+    /// With the neighbour mode.
+    pub fn with_mode(self, mode: ShiftMode) -> Self {
+        Self { mode, ..self }
+    }
+
+    /// The coefficient `A`.
+    pub fn coefficient(&self) -> f64 {
+        self.coefficient
+    }
+
+    /// The threshold given, if any (`None`: the per-dimension default).
+    pub fn threshold(&self) -> Option<f64> {
+        self.threshold
+    }
+
+    /// The threshold in use in `dim` dimensions.
+    pub fn threshold_for(&self, dim: usize) -> f64 {
+        self.threshold
+            .unwrap_or_else(|| Self::default_threshold(dim))
+    }
+
+    /// The default free-surface threshold on `div r`: 1.5 in 2D and 2.75 in 3D (DualSPHysics
+    /// `ShiftTFS`); 0.75 in 1D (this crate's choice, the 2D ratio `thr/d = 0.75`).
+    pub fn default_threshold(dim: usize) -> f64 {
+        match dim {
+            1 => 0.75,
+            2 => 1.5,
+            _ => 2.75,
+        }
+    }
+
+    /// The clipping length per component (m).
+    pub fn max_shift(&self) -> f64 {
+        self.max_shift
+    }
+
+    /// The neighbour mode.
+    pub fn mode(&self) -> ShiftMode {
+        self.mode
+    }
+
+    /// Checks the threshold against the dimension `d` (the scaling divides by `d - thr`).
+    pub(crate) fn validate(&self, d: usize) -> Result<(), ConfigError> {
+        let t = self.threshold_for(d);
+        if t >= d as f64 {
+            return Err(ConfigError::out_of_range(
+                "shifting.threshold",
+                t,
+                format!("< the dimension {d} (div r tends to {d} inside the fluid)"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The solver's shifting state: the options and the buffers, allocated once at build.
+#[derive(Debug, Clone)]
+pub(crate) struct ShiftState<T: Real, const D: usize> {
+    pub config: Shifting,
+    /// `m_b/rho_b`, zeroed for boundary particles in [`ShiftMode::FluidOnly`].
+    vol: Vec<T>,
+    /// The last displacement per particle (m).
+    pub shift: Vec<Vector<T, D>>,
+    /// The last `div r` per particle (0 for boundary particles).
+    pub div_r: Vec<T>,
+}
+
+impl<T: Real, const D: usize> ShiftState<T, D> {
+    pub fn new(config: Shifting, n: usize) -> Self {
+        Self {
+            config,
+            vol: vec![T::zero(); n],
+            shift: vec![Vector::<T, D>::zeros(); n],
+            div_r: vec![T::zero(); n],
+        }
+    }
+
+    /// One shifting pass over step `dt` (s): computes `grad C`, `div r` and the displacement
+    /// of every fluid particle from the current state (gather-only, neighbours in the order of
+    /// `cells`, which must be built on `p.pos`), then moves the fluid particles. Velocities,
+    /// densities and masses are not touched. No allocation.
+    pub fn apply<K: Kernel>(
+        &mut self,
+        kernel: &KernelContext<T, K, D>,
+        cells: &CellList<T, D>,
+        p: &mut Particles<T, D>,
+        dt: f64,
+    ) {
+        let fluid_only = self.config.mode == ShiftMode::FluidOnly;
+        self.vol
+            .par_iter_mut()
+            .zip(p.mass.par_iter().zip(p.rho.par_iter()))
+            .zip(p.kind.par_iter())
+            .for_each(|((v, (&m, &r)), k)| {
+                *v = if fluid_only && k.is_boundary() {
+                    T::zero()
+                } else {
+                    m / r
+                };
+            });
+        let d = D as f64;
+        let thr = self.config.threshold_for(D);
+        let params = Params {
+            // D_s / |v_a| = A h dt (seed eq. 2.28).
+            coef: T::lit(self.config.coefficient * dt) * kernel.h(),
+            thr: T::lit(thr),
+            inv_range: T::lit(1.0 / (d - thr)),
+            clip: T::lit(self.config.max_shift),
+        };
+        let (vol, pos, vel, kind) = (&self.vol[..], &p.pos[..], &p.vel[..], &p.kind[..]);
+        self.shift
+            .par_iter_mut()
+            .zip(self.div_r.par_iter_mut())
+            .enumerate()
+            .for_each(|(a, (dr, div))| {
+                if kind[a].is_boundary() {
+                    *dr = Vector::<T, D>::zeros();
+                    *div = T::zero();
+                    return;
+                }
+                let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
+                *div = div_r;
+                *dr = displacement(&params, grad_c, div_r, vel[a].norm());
+            });
+        let shift = &self.shift;
+        p.pos
+            .par_iter_mut()
+            .zip(shift.par_iter())
+            .for_each(|(x, dr)| *x += dr);
+    }
+}
+
+/// The step-dependent constants of the displacement.
+struct Params<T> {
+    /// `A h dt`.
+    coef: T,
+    /// Free-surface threshold on `div r`.
+    thr: T,
+    /// `1/(d - thr)`.
+    inv_range: T,
+    /// Clipping length per component (m).
+    clip: T,
+}
+
+/// `(grad C_a, div r_a)` of particle `a` (seed eq. 2.29 and the position divergence):
+/// `grad C_a = sum_b V_b grad W_ab`, `div r_a = -sum_b V_b r_ab . grad W_ab`, `V_b` from
+/// `vol`, over the neighbours `b != a` in the order of `cells` (periodic images included).
+#[inline]
+fn concentration_gradient<T: Real, K: Kernel, const D: usize>(
+    kernel: &KernelContext<T, K, D>,
+    cells: &CellList<T, D>,
+    pos: &[Vector<T, D>],
+    vol: &[T],
+    a: usize,
+) -> ([T; D], T) {
+    let mut g = [T::zero(); D];
+    let mut div = T::zero();
+    cells.for_each_neighbour_raw(pos, &pos[a], |b, r, r2| {
+        if b == a {
+            return;
+        }
+        // grad W_ab = fac r_ab; r_ab . grad W_ab = fac r^2.
+        let vf = vol[b] * kernel.grad_factor(r2.sqrt());
+        for k in 0..D {
+            g[k] += vf * r[k];
+        }
+        div -= vf * r2;
+    });
+    (g, div)
+}
+
+/// `dr_a = clip(-A h |v_a| dt s_a grad C_a)`, `s_a = clamp((div r - thr)/(d - thr), 0, 1)`.
+#[inline]
+fn displacement<T: Real, const D: usize>(
+    c: &Params<T>,
+    grad_c: [T; D],
+    div_r: T,
+    speed: T,
+) -> Vector<T, D> {
+    if div_r < c.thr {
+        return Vector::<T, D>::zeros();
+    }
+    let s = ((div_r - c.thr) * c.inv_range).min(T::one());
+    let f = -(c.coef * speed * s);
+    Vector::<T, D>::from_fn(|k, _| (f * grad_c[k]).max(-c.clip).min(c.clip))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::WendlandC2;
+    use crate::neighbours::Axis;
+    use crate::particles::ParticleKind;
+
+    /// A 30 x 20 regular lattice at spacing `dp` in `[0, 0.3) x [0, 0.2)`, periodic along x,
+    /// open at the top and bottom.
+    fn lattice(dp: f64) -> (Particles<f64, 2>, CellList<f64, 2>) {
+        let mut p = Particles::<f64, 2>::new();
+        for x in crate::lattice::regular::<f64, 2>([0.0, 0.0], [0.3, 0.2], dp).unwrap() {
+            p.push(
+                ParticleKind::Fluid,
+                x,
+                Vector::<f64, 2>::new(0.1, 0.0),
+                1000.0,
+                1000.0 * dp * dp,
+            );
+        }
+        let h = 2f64.sqrt() * dp;
+        let axes = [
+            Axis::Periodic { lo: 0.0, hi: 0.3 },
+            Axis::Bounded { lo: -0.1, hi: 0.3 },
+        ];
+        let mut cells = CellList::new(axes, 2.0 * h).unwrap();
+        cells.build(&p.pos);
+        (p, cells)
+    }
+
+    #[test]
+    fn divergence_is_dimension_in_bulk_and_below_threshold_on_top_row() {
+        let dp = 0.01;
+        let (mut p, cells) = lattice(dp);
+        let kernel = KernelContext::<f64, WendlandC2, 2>::new(2f64.sqrt() * dp).unwrap();
+        let before = p.pos.clone();
+        let mut st = ShiftState::<f64, 2>::new(Shifting::new(dp).unwrap(), p.len());
+        st.apply(&kernel, &cells, &mut p, 1e-3);
+        let thr = Shifting::default_threshold(2);
+        let (mut bulk_err, mut top_max, mut n_bulk, mut n_top) = (0.0f64, 0.0f64, 0, 0);
+        for i in 0..p.len() {
+            let z = before[i][1];
+            if z > 0.06 && z < 0.14 {
+                // More than one support (2.83 dp) from the top and the bottom. Measured
+                // max error 0.78 % (the lattice sum of Wendland C2 at h = 1.41 dp).
+                bulk_err = bulk_err.max((st.div_r[i] - 2.0).abs() / 2.0);
+                n_bulk += 1;
+                // A regular lattice has grad C = 0 by symmetry (round-off only).
+                assert!(
+                    st.shift[i].amax() < 1e-12 * dp,
+                    "bulk shift {}",
+                    st.shift[i]
+                );
+            }
+            if z > 0.19 {
+                top_max = top_max.max(st.div_r[i]);
+                n_top += 1;
+                assert_eq!(st.shift[i], Vector::<f64, 2>::zeros());
+                assert_eq!(p.pos[i], before[i]);
+            }
+        }
+        println!(
+            "regular lattice: {n_bulk} bulk particles, max |div r - 2|/2 = {bulk_err:.2e}; \
+             {n_top} top-row particles, max div r = {top_max:.3} (threshold {thr})"
+        );
+        assert!(n_bulk == 240 && n_top == 30);
+        assert!(bulk_err < 0.01, "bulk div r error {bulk_err}");
+        assert!(top_max < thr, "top row div r {top_max} >= {thr}");
+    }
+
+    #[test]
+    fn shift_is_clipped_scaled_and_directed_down_the_gradient() {
+        let c = Params {
+            coef: 1.0,
+            thr: 1.5,
+            inv_range: 2.0,
+            clip: 0.1,
+        };
+        // Full weight at div r >= d, none below the threshold, half way at 1.75.
+        assert_eq!(
+            displacement::<f64, 2>(&c, [0.01, -0.02], 2.2, 1.0),
+            Vector::<f64, 2>::new(-0.01, 0.02)
+        );
+        assert_eq!(
+            displacement::<f64, 2>(&c, [0.01, -0.02], 1.49, 1.0),
+            Vector::<f64, 2>::zeros()
+        );
+        let half = displacement::<f64, 2>(&c, [0.01, -0.02], 1.75, 1.0);
+        assert!((half - Vector::<f64, 2>::new(-0.005, 0.01)).amax() < 1e-15);
+        // Clipped per component.
+        assert_eq!(
+            displacement::<f64, 2>(&c, [5.0, -0.02], 2.0, 1.0),
+            Vector::<f64, 2>::new(-0.1, 0.02)
+        );
+    }
+}
