@@ -447,3 +447,72 @@ fn configuration_errors_name_the_field() {
     println!("threshold 2 in 2D: {e}");
     assert_eq!(field(e), "shifting.threshold");
 }
+
+/// The cost of the shifting pass on a 2D dam break of about 23k particles (20k fluid), as a
+/// share of a step: run by hand with `cargo test --release --test solver_shifting -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore = "timing, by hand"]
+fn shifting_cost_on_a_20k_particle_dam_break() {
+    let (dp, g) = (0.003, 9.81);
+    let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
+    let eos = Tait::from_coefsound(20.0, g, 0.3, RHO0, 7.0).unwrap();
+    let make = |on: bool| -> DualSphysics2d {
+        let (p, dom) = Tank::<2>::new([1.6, 0.8], [0.6, 0.3], dp, 2.0 * h)
+            .unwrap()
+            .build::<f64>(&eos, g)
+            .unwrap();
+        let b = SolverBuilder::new(p, h, eos, dom)
+            .gravity([0.0, -g])
+            .viscosity(Artificial::new(0.01, 1.0).unwrap());
+        if on {
+            b.shifting(Shifting::new(dp).unwrap())
+        } else {
+            b
+        }
+        .build()
+        .unwrap()
+    };
+    let steps = 200;
+    let mut per_step = [Vec::new(), Vec::new()];
+    let mut n = 0;
+    for _round in 0..3 {
+        for on in [false, true] {
+            let mut s = make(on);
+            n = s.particles().len();
+            for _ in 0..20 {
+                s.step().unwrap();
+            }
+            let t = Instant::now();
+            for _ in 0..steps {
+                s.step().unwrap();
+            }
+            per_step[usize::from(on)].push(t.elapsed().as_secs_f64() / steps as f64);
+        }
+    }
+    // The pass alone (dt = 0: the sums are computed, nothing moves), on the last state.
+    let mut s = make(true);
+    for _ in 0..20 {
+        s.step().unwrap();
+    }
+    let mut pass = Vec::new();
+    for _round in 0..3 {
+        let t = Instant::now();
+        for _ in 0..50 {
+            s.apply_shifting(0.0);
+        }
+        pass.push(t.elapsed().as_secs_f64() / 50.0);
+    }
+    let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let (off, on, pass) = (best(&per_step[0]), best(&per_step[1]), best(&pass));
+    println!(
+        "{n} particles, {} threads: step {:.3} ms off, {:.3} ms on ({:+.1} %); the shifting \
+         pass alone {:.3} ms ({:.1} % of a step without shifting)",
+        rayon::current_num_threads(),
+        1e3 * off,
+        1e3 * on,
+        100.0 * (on - off) / off,
+        1e3 * pass,
+        100.0 * pass / off
+    );
+}
