@@ -12,7 +12,7 @@
 //! Numerics of the seed's Table 4.2: Wendland C2, laminar viscosity 1e-6 m^2/s, Fourtakas 0.1,
 //! Symplectic, CFL 0.2, gamma 7, mDBC. Variations, one at a time from the base: steepness
 //! (T = 1.0, 1.2 s), resolution (dp = 0.025, 0.015 m), coefh (1.2, 1.5), coefsound (25, 30),
-//! absorber (beach). `--quick`: the base and the coefh 1.5 case at dp = 0.025 m.
+//! absorber (beach), particle shifting on. `--quick`: the base and the coefh 1.5 case at dp = 0.025 m.
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
@@ -31,6 +31,7 @@ struct Case {
     coefh: f64,
     coefsound: f64,
     beach: bool,
+    shifting: bool,
 }
 
 const BASE: Case = Case {
@@ -42,6 +43,7 @@ const BASE: Case = Case {
     coefh: 1.3,
     coefsound: 20.0,
     beach: false,
+    shifting: false,
 };
 
 fn cases(quick: bool) -> Vec<Case> {
@@ -107,6 +109,11 @@ fn cases(quick: bool) -> Vec<Case> {
             beach: true,
             ..BASE
         },
+        Case {
+            name: "shifting",
+            shifting: true,
+            ..BASE
+        },
     ]
 }
 
@@ -126,11 +133,14 @@ fn run(c: &Case) -> Result<String, Box<dyn std::error::Error>> {
         tank.damping(3.2, 4.2, 10.0)?
     };
     let mut scene = tank.build::<f64>()?;
-    let mut s: Solver<2, WendlandC2, Laminar, Symplectic, Fourtakas> = scene
+    let mut b = scene
         .solver_builder()?
         .viscosity(Laminar::new(1e-6)?)
-        .diffusion(Fourtakas::new(0.1)?)
-        .build()?;
+        .diffusion(Fourtakas::new(0.1)?);
+    if c.shifting {
+        b = b.shifting(scene.shifting()?);
+    }
+    let mut s: Solver<2, WendlandC2, Laminar, Symplectic, Fourtakas> = b.build()?;
     let mut rec = GaugeRecorder::<f64, 2>::new(c.period / 40.0, scene.depth)?;
     for (x, g) in scene.gauge_x.iter().zip(&scene.gauges) {
         rec.add_surface(format!("eta_{x:.3}"), g.clone());

@@ -258,6 +258,16 @@ impl<T: Real, const D: usize> TankScene<T, D> {
         Ok(b)
     }
 
+    /// Particle shifting at this tank's spacing with the DualSPHysics defaults (the seed's
+    /// Table 4.2 runs "shifting full"): pass it to `SolverBuilder::shifting`. Off unless asked
+    /// for: it costs about a fifth of a step.
+    ///
+    /// # Errors
+    /// [`ConfigError`] from [`crate::solver::Shifting::new`].
+    pub fn shifting(&self) -> Result<crate::solver::Shifting, ConfigError> {
+        crate::solver::Shifting::new(self.dp)
+    }
+
     /// The Airy target elevation phase (rad, convention `a cos(omega t + phi)`) of the design
     /// wave at `x` (m): the paddle signal puts phase 0 at the paddle's target point, so
     /// `phi(x) = -k (x - x_target)`.
