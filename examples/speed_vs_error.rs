@@ -3,7 +3,7 @@
 //! `case,T,H,depth,dp,coefh,coefsound,particles,steps,wall_s,particle_steps_per_s,amp_ratio_1_5L,phase_err_1_5L,amp_ratio_3L,phase_err_3L`
 //! (progress and the reflection coefficient on stderr).
 //!
-//! `cargo run --release --example speed_vs_error [-- --quick] > study.csv`
+//! `cargo run --release --example speed_vs_error [-- --quick] [--only base,dp_0.015] > study.csv`
 //!
 //! Scaled set (the seed uses H = 0.1 m, T = 0.8-2.5 s, dp = 0.015 m in deep water): H = 0.04 m
 //! in 0.3 m of water, T = 0.8 s base (kh = 1.96, H/lambda = 1/24), 11 periods (the wave front
@@ -188,11 +188,25 @@ fn run(c: &Case) -> Result<String, Box<dyn std::error::Error>> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let quick = std::env::args().any(|a| a == "--quick");
+    let args: Vec<String> = std::env::args().collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    // `--only name,name`: a subset of the cases, in the order given.
+    let only: Option<Vec<String>> = args
+        .iter()
+        .position(|a| a == "--only")
+        .and_then(|i| args.get(i + 1))
+        .map(|s| s.split(',').map(str::to_owned).collect());
     println!(
         "case,T,H,depth,dp,coefh,coefsound,particles,steps,wall_s,particle_steps_per_s,amp_ratio_1_5L,phase_err_1_5L,amp_ratio_3L,phase_err_3L"
     );
-    for c in cases(quick) {
+    let mut list = cases(quick);
+    if let Some(names) = &only {
+        list = names
+            .iter()
+            .filter_map(|n| list.iter().find(|c| c.name == n.as_str()).copied())
+            .collect();
+    }
+    for c in list {
         eprintln!("# running {} ...", c.name);
         match run(&c) {
             Ok(line) => println!("{line}"),

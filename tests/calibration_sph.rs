@@ -2,9 +2,9 @@
 //! (T = 0.8 s in 0.3 m, dp = 0.02 m, coefsound 10, mDBC, damping from 2 to 3 wavelengths):
 //! - regular waves, H = 4 cm at one wavelength: converges to 5 % within 4 iterations (the
 //!   seed reports 2-3);
-//! - a short focused group (band 1.0-1.6 Hz, crest 3 cm at t = 5 s at one peak wavelength):
-//!   the amplitude and phase errors of the dominant components fall over the first three
-//!   iterations.
+//! - a short, coarse focused group (band 1.0-1.6 Hz, crest 3 cm at t = 8 s of a 16 s record at
+//!   one peak wavelength, dp = 0.025 m): the amplitude and phase errors of the dominant
+//!   components fall over the first three iterations.
 
 use sphwave::calibration::{
     CalibrationError, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,
@@ -19,16 +19,16 @@ use sphwave::wave::{JonswapNormalisation, Spectrum};
 
 type Flume2 = SphFlume<2, WendlandC2, Laminar, Symplectic, Fourtakas>;
 
-fn flume(control_over_lambda: f64) -> Flume2 {
+fn flume(control_over_lambda: f64, dp: f64, damping: (f64, f64)) -> Flume2 {
     let tank = WaveTank::<2>::regular(0.04, 0.8)
         .unwrap()
         .depth(0.3)
         .unwrap()
-        .dp(0.02)
+        .dp(dp)
         .unwrap()
         .coefsound(10.0)
         .unwrap()
-        .damping(2.0, 3.0, 10.0)
+        .damping(damping.0, damping.1, 10.0)
         .unwrap();
     let lambda = tank.build::<f64>().unwrap().wave.wavelength();
     SphFlume::new(
@@ -42,7 +42,7 @@ fn flume(control_over_lambda: f64) -> Flume2 {
 
 #[test]
 fn regular_wave_converges_to_five_percent_within_four_iterations() {
-    let mut f = flume(1.0);
+    let mut f = flume(1.0, 0.02, (2.0, 3.0));
     let target = RegularTarget::new(0.04, 0.8, 0.0).unwrap();
     // 7 periods; the stationary window is the last 3 (front and ramp past the control point
     // by t = 3 s).
@@ -70,13 +70,17 @@ fn regular_wave_converges_to_five_percent_within_four_iterations() {
 
 #[test]
 fn focused_group_errors_fall_over_the_first_iterations() {
-    let mut f = flume(1.0);
+    // A 16 s record (ten components in the band, 1/16 Hz apart) focused at its middle: with
+    // fewer, longer-spaced components (an 8 s record, five components) the periodic target's
+    // side lobes fill the first seconds, where the tank is still at rest, and the components
+    // next to the peak cannot converge (measured: their errors grew from 0.21 to 0.27).
+    let mut f = flume(1.0, 0.025, (1.5, 2.5));
     let group = FocusedGroup {
         spectrum: Spectrum::jonswap(0.04, 1.25, 3.3, JonswapNormalisation::Goda).unwrap(),
         band: Band::new(1.0, 1.6).unwrap(),
         crest: 0.03,
-        t_focus: 5.0,
-        duration: 8.0,
+        t_focus: 8.0,
+        duration: 16.0,
         dt: 0.02,
         bound_waves: true,
     };
