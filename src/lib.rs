@@ -15,6 +15,7 @@
 //!   viscosity and density diffusion options, time integrators;
 //! - [`scene`], [`solver`]: scene builders and the generic solver `Solver<D, K, V, I, F, T>`;
 //! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis;
+//! - [`io`]: dependency-free output formats (VTK particle snapshots);
 //! - [`calibration`]: iterative paddle-signal calibration at a control point, the tank a black box.
 //!
 //! Formulas are those of `shared/REFERENCES.md`; each item names its source.
@@ -25,6 +26,7 @@ pub mod convergence;
 pub mod dim;
 pub mod error;
 pub mod integrator;
+pub mod io;
 pub mod kernel;
 pub mod lattice;
 pub mod neighbours;

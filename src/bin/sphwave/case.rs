@@ -1,0 +1,247 @@
+//! The TOML case file: what a coastal engineer writes. Every section and key is optional
+//! except where [`crate::validate`] says otherwise; unknown keys are rejected
+//! (`deny_unknown_fields`) so that a misspelt key is an error, not a silently ignored value.
+//! Lengths are in metres, times in seconds, frequencies in Hz; positions along the tank are in
+//! design wavelengths where the key ends in `_over_lambda`.
+
+use serde::{Deserialize, Serialize};
+
+/// The built-in default case (`sphwave run` with no CASE; `sphwave case --print`).
+pub const DEFAULT_CASE: &str = include_str!("../../../cases/default.toml");
+
+/// A whole case file.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Case name, used in reports and the study CSV (default: the file stem).
+    pub name: Option<String>,
+    /// 2 or 3 (default 2).
+    pub dimension: Option<usize>,
+    /// Simulated time (s); default: `wave.periods` periods (regular) or the signal length.
+    pub end_time: Option<f64>,
+    /// The wave tank (absent for a dam break).
+    pub tank: Option<TankSection>,
+    /// What drives the paddle.
+    pub wave: Option<WaveSection>,
+    /// A dam break instead of a wave tank.
+    pub dam_break: Option<DamBreakSection>,
+    /// Calibration at a control point (`sphwave calibrate`).
+    pub calibration: Option<CalibrationSection>,
+    /// Discretisation and physics options.
+    #[serde(default)]
+    pub numerics: NumericsSection,
+    /// Free-surface gauges.
+    #[serde(default)]
+    pub gauges: GaugesSection,
+    /// What is written under --out.
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[tank]`: geometry of the numerical wave tank (seed Table 4.1).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TankSection {
+    /// Still-water depth (m); default: the design wavelength.
+    pub depth: Option<f64>,
+    /// `piston` (default) or `flap`.
+    pub paddle: Option<String>,
+    /// Walls and paddle above the still water level (m).
+    pub freeboard: Option<f64>,
+    /// Bed behind the paddle (m).
+    pub back: Option<f64>,
+    /// Flume width (m; 3D only).
+    pub width: Option<f64>,
+    /// `walls` or `periodic` across a 3D flume (default periodic).
+    pub sides: Option<String>,
+    /// The absorber at the far end.
+    pub absorber: Option<AbsorberSection>,
+}
+
+/// `[tank.absorber]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AbsorberSection {
+    /// `damping` (default), `beach` or `none`.
+    pub kind: Option<String>,
+    /// Damping zone start (wavelengths from the paddle; default 3).
+    pub start_over_lambda: Option<f64>,
+    /// Damping zone end = end wall (wavelengths; default 5).
+    pub end_over_lambda: Option<f64>,
+    /// Damping strength (1/s; default 5).
+    pub beta: Option<f64>,
+    /// Beach toe (wavelengths).
+    pub toe_over_lambda: Option<f64>,
+    /// Beach slope (rise over run, e.g. 0.1).
+    pub slope: Option<f64>,
+}
+
+/// `[wave]`: the paddle drive.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaveSection {
+    /// `regular` (default), `spectrum`, `focused` or `motion_file`.
+    pub kind: Option<String>,
+    /// Design (regular) wave height (m); for `spectrum`/`focused` default `hs`.
+    pub height: Option<f64>,
+    /// Design wave period (s); for `spectrum`/`focused` default `1 / fp`.
+    pub period: Option<f64>,
+    /// Regular waves: `first` (default) or `second` (Madsen, piston only).
+    pub order: Option<String>,
+    /// Ramp of the paddle signal (periods; default 2).
+    pub ramp_periods: Option<f64>,
+    /// Length of the generated paddle signal (s).
+    pub duration: Option<f64>,
+    /// Regular waves: simulated periods when `end_time` is absent (default 8).
+    pub periods: Option<f64>,
+    /// `jonswap` (default) or `pm` (Pierson-Moskowitz).
+    pub spectrum: Option<String>,
+    /// Significant wave height (m).
+    pub hs: Option<f64>,
+    /// Peak frequency (Hz).
+    pub fp: Option<f64>,
+    /// JONSWAP peak enhancement (default 3.3).
+    pub gamma: Option<f64>,
+    /// Lower edge of the generated band (Hz; default `0.5 fp`).
+    pub f_lo: Option<f64>,
+    /// Upper edge of the generated band (Hz; default `2 fp`).
+    pub f_hi: Option<f64>,
+    /// Number of components of a random sea (default 64).
+    pub components: Option<usize>,
+    /// Random phases seed (default 1).
+    pub seed: Option<u64>,
+    /// Focused group: linear crest amplitude at the focus (m).
+    pub crest: Option<f64>,
+    /// Focused group: focus time (s).
+    pub t_focus: Option<f64>,
+    /// Where the spectrum/focused target is given (m from the paddle; default 0).
+    pub target_x: Option<f64>,
+    /// `motion_file`: path of a two-column `time position` file (relative to the case file).
+    pub file: Option<String>,
+}
+
+/// `[dam_break]`: a water column in a box (DBC/mDBC walls, no paddle).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DamBreakSection {
+    /// Box length, (width in 3D,) height (m).
+    pub tank: Vec<f64>,
+    /// Water column length, (width,) height (m), in the corner at the origin.
+    pub column: Vec<f64>,
+}
+
+/// `[calibration]`: calibrate the paddle signal at a control point.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationSection {
+    /// `sph` (default: the SPH tank of this case) or `surrogate` (a fast linear flume).
+    pub flume: Option<String>,
+    /// Control point (m from the paddle).
+    pub control_x: Option<f64>,
+    /// `wave` (default: the `[wave]` section is the target at the control point) or `record`.
+    pub target: Option<String>,
+    /// `record`: two-column `time elevation` file (relative to the case file).
+    pub record: Option<String>,
+    /// Most iterations (default 5).
+    pub max_iterations: Option<usize>,
+    /// Amplitude tolerance (relative; default 0.05).
+    pub tolerance: Option<f64>,
+    /// Phase tolerance (rad; default pi/18).
+    pub phase_tolerance: Option<f64>,
+    /// Regular waves: also correct the phase (default false).
+    pub correct_phase: Option<bool>,
+    /// Irregular targets: sampling interval of the target record (s; default 0.05).
+    pub dt: Option<f64>,
+    /// Irregular targets: record length (s; default 2 t_focus).
+    pub duration: Option<f64>,
+    /// Surrogate flume: gain (default 0.85).
+    pub gain: Option<f64>,
+    /// Surrogate flume: phase lag (rad; default 0.3).
+    pub phase_lag: Option<f64>,
+}
+
+/// `[numerics]` (seed Table 4.2 defaults).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NumericsSection {
+    /// `wendland_c2` or `cubic_spline`.
+    pub kernel: String,
+    /// `laminar` or `artificial`.
+    pub viscosity: String,
+    /// Laminar kinematic viscosity (m^2/s).
+    pub nu: Option<f64>,
+    /// Artificial viscosity alpha.
+    pub alpha: Option<f64>,
+    /// `fourtakas`, `molteni` or `none`.
+    pub diffusion: String,
+    /// Density diffusion delta.
+    pub delta: Option<f64>,
+    /// `symplectic` or `verlet`.
+    pub integrator: String,
+    /// Particle spacing (m); default `H / particles_per_height`.
+    pub dp: Option<f64>,
+    /// Particles per wave height (default 10) when `dp` is absent.
+    pub particles_per_height: Option<f64>,
+    /// `h = coefh sqrt(D) dp`.
+    pub coefh: f64,
+    /// `c0 = coefsound sqrt(g depth)`.
+    pub coefsound: f64,
+    /// CFL number.
+    pub cfl: f64,
+    /// Particle shifting (not available in this build: must be false).
+    pub shifting: bool,
+    /// `mdbc_noslip` (default), `mdbc`, `mdbc_freeslip` or `dbc`.
+    pub boundary: String,
+}
+
+impl Default for NumericsSection {
+    fn default() -> Self {
+        Self {
+            kernel: "wendland_c2".into(),
+            viscosity: "laminar".into(),
+            nu: None,
+            alpha: None,
+            diffusion: "fourtakas".into(),
+            delta: None,
+            integrator: "symplectic".into(),
+            dp: None,
+            particles_per_height: None,
+            coefh: 1.3,
+            coefsound: 20.0,
+            cfl: 0.2,
+            shifting: false,
+            boundary: "mdbc_noslip".into(),
+        }
+    }
+}
+
+/// `[gauges]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugesSection {
+    /// Positions (wavelengths from the paddle).
+    pub x_over_lambda: Option<Vec<f64>>,
+    /// Positions (m; dam break).
+    pub x: Option<Vec<f64>>,
+    /// Sampling interval (s; default period / 40, dam break 0.01).
+    pub interval: Option<f64>,
+    /// Kernel-sum threshold of the surface detection (default 0.5).
+    pub threshold: Option<f64>,
+    /// Periods analysed at the end of a regular run (default 3).
+    pub analysis_periods: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// VTK snapshot interval (s; 0 or absent: none).
+    pub vtk_interval: Option<f64>,
+    /// Write PNG plots (default true).
+    pub plots: Option<bool>,
+}
+
+/// Parses a case; the error is toml's (it names the key and the line).
+pub fn parse(text: &str) -> Result<Case, String> {
+    toml::from_str(text).map_err(|e| format!("case file: {e}"))
+}

@@ -1,0 +1,236 @@
+//! `sphwave`: the numerical wave tank from the command line.
+//!
+//! ```text
+//! sphwave run [CASE]            # no CASE: the built-in small 2D regular-wave tank
+//! sphwave validate CASE...      # check case files, write nothing
+//! sphwave study CASE --vary dp=0.02,0.015 --vary coefh=1.2,1.5
+//! sphwave calibrate CASE
+//! sphwave case --print          # the default case, to start one's own
+//! ```
+//! Global options: `--out DIR` (default `out/`), `--threads N`, `--end-time T`, `--quiet`,
+//! `--json`. Exit codes: 0 success, 2 case/validation/usage error (nothing written), 1 a
+//! simulation failure or an output error.
+
+mod calibrate;
+mod case;
+mod dispatch;
+mod error;
+mod plots;
+mod progress;
+mod run;
+mod study;
+mod validate;
+
+use clap::{Parser, Subcommand};
+use error::CliError;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// WCSPH numerical wave tank: run, study and calibrate TOML cases.
+#[derive(Parser, Debug)]
+#[command(name = "sphwave", version, about)]
+struct Cli {
+    /// Output folder (created only once the case is valid).
+    #[arg(long, global = true, default_value = "out")]
+    out: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    /// Simulated time (s), overriding the case's end_time.
+    #[arg(long, global = true, allow_negative_numbers = true)]
+    end_time: Option<f64>,
+    /// No progress bar and no summary on stderr.
+    #[arg(long, global = true)]
+    quiet: bool,
+    /// A machine-readable JSON summary on stdout (implies no progress bar).
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a case (no CASE: the built-in default case).
+    Run {
+        /// Case file (TOML).
+        case: Option<PathBuf>,
+    },
+    /// Validate case files (every problem is listed); writes nothing.
+    Validate {
+        /// Case files (TOML); none: the built-in default case.
+        cases: Vec<PathBuf>,
+    },
+    /// Run the cartesian product of parameter variations of a case.
+    Study {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// `KEY=V1,V2,...` with KEY one of dp, coefh, coefsound, cfl, T (period), H (height),
+        /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta; repeatable.
+        #[arg(long)]
+        vary: Vec<String>,
+    },
+    /// Calibrate the paddle signal at the case's control point.
+    Calibrate {
+        /// Case file (TOML) with a [calibration] section.
+        case: PathBuf,
+    },
+    /// The default case file.
+    Case {
+        /// Print it on stdout.
+        #[arg(long)]
+        print: bool,
+    },
+}
+
+/// Reads and parses a case file (`None`: the built-in default case).
+pub fn load(path: Option<&Path>) -> Result<(case::Case, PathBuf, String), CliError> {
+    match path {
+        None => Ok((
+            case::parse(case::DEFAULT_CASE).map_err(CliError::case)?,
+            PathBuf::from("."),
+            "default".into(),
+        )),
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| CliError::case(format!("{}: {e}", p.display())))?;
+            let mut c =
+                case::parse(&text).map_err(|e| CliError::case(format!("{}: {e}", p.display())))?;
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "case".into());
+            if c.name.is_none() {
+                c.name = Some(stem.clone());
+            }
+            let base = p.parent().map(Path::to_path_buf).unwrap_or_default();
+            Ok((c, base, stem))
+        }
+    }
+}
+
+/// Validates, naming the file in each message.
+pub fn check(
+    c: &case::Case,
+    base: &Path,
+    end_time: Option<f64>,
+) -> Result<validate::Plan, CliError> {
+    validate::validate(c, base, end_time).map_err(CliError::Case)
+}
+
+fn main_inner(cli: &Cli) -> Result<(), CliError> {
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            return Err(CliError::case("--threads = 0: must be >= 1"));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| CliError::case(format!("--threads: {e}")))?;
+    }
+    let opts = run::RunOpts {
+        progress: !cli.quiet && !cli.json,
+        verbose: !cli.quiet && !cli.json,
+    };
+    match &cli.command {
+        Command::Case { print } => {
+            if *print {
+                print!("{}", case::DEFAULT_CASE);
+            } else {
+                eprintln!("use `sphwave case --print > my_case.toml` to start a case of your own");
+            }
+            Ok(())
+        }
+        Command::Validate { cases } => {
+            let list: Vec<Option<&Path>> = if cases.is_empty() {
+                vec![None]
+            } else {
+                cases.iter().map(|p| Some(p.as_path())).collect()
+            };
+            let mut problems = Vec::new();
+            let mut ok = Vec::new();
+            for p in list {
+                let name = p.map_or("default".to_string(), |p| p.display().to_string());
+                let r = load(p).and_then(|(c, base, _)| {
+                    let plan = check(&c, &base, cli.end_time)?;
+                    calibrate::check_build(&plan)?;
+                    Ok(plan)
+                });
+                match r {
+                    Ok(_) => ok.push(name),
+                    Err(CliError::Case(v)) => {
+                        problems.extend(v.into_iter().map(|m| format!("{name}: {m}")))
+                    }
+                    Err(e) => problems.push(format!("{name}: {e}")),
+                }
+            }
+            if cli.json {
+                println!("{}", serde_json::json!({"valid": ok, "problems": problems}));
+            } else if !cli.quiet {
+                for n in &ok {
+                    eprintln!("{n}: valid");
+                }
+            }
+            if problems.is_empty() {
+                Ok(())
+            } else {
+                Err(CliError::Case(problems))
+            }
+        }
+        Command::Run { case } => {
+            let (c, base, _) = load(case.as_deref())?;
+            let plan = check(&c, &base, cli.end_time)?;
+            let mut out = run::OutDir::new(&cli.out);
+            let (summary, sim) = run::run_plan(&plan, &mut out, &opts)?;
+            if cli.json {
+                let mut summary = summary;
+                summary["exit_code"] = serde_json::json!(if sim.failure.is_some() { 1 } else { 0 });
+                println!("{summary}");
+            } else if !cli.quiet {
+                run::print_summary(&summary, &cli.out);
+            }
+            match sim.failure {
+                Some(f) if cli.json => Err(CliError::Reported(f)),
+                Some(f) => Err(CliError::Simulation(f)),
+                None => Ok(()),
+            }
+        }
+        Command::Study { case, vary } => {
+            let (c, base, stem) = load(Some(case))?;
+            study::study(&c, &base, &stem, vary, cli, &opts)
+        }
+        Command::Calibrate { case } => {
+            let (c, base, _) = load(Some(case))?;
+            let plan = check(&c, &base, cli.end_time)?;
+            calibrate::calibrate(&plan, &cli.out, cli.json, &opts)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match main_inner(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprint!("sphwave: {e}");
+            if cli.json && !matches!(e, CliError::Reported(_)) {
+                let msgs = match &e {
+                    CliError::Case(v) => v.clone(),
+                    other => vec![other.to_string().trim_end().to_string()],
+                };
+                println!(
+                    "{}",
+                    serde_json::json!({"error": msgs, "exit_code": e.code()})
+                );
+            }
+            ExitCode::from(e.code())
+        }
+    }
+}

@@ -1,0 +1,381 @@
+//! `sphwave run`: one simulation, its gauge CSV, VTK snapshots, analysis, plots and summary.
+
+use crate::dispatch::{Runner, Setup};
+use crate::error::CliError;
+use crate::plots;
+use crate::progress::Progress;
+use crate::validate::{Plan, rename};
+use serde_json::{Value, json};
+use sphwave::integrator::Integrator;
+use sphwave::io::write_vtk_legacy;
+use sphwave::kernel::Kernel;
+use sphwave::physics::{DensityDiffusion, Tait, Viscosity};
+use sphwave::probe::{GaugeRecorder, SurfaceGauge};
+use sphwave::solver::{SimulationError, Solver, SolverBuilder};
+use sphwave::tank::{HarmonicReport, regular_report};
+use sphwave::wave::{G, LinearWave};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The output folder: created on the first write only (so a case error leaves nothing).
+pub struct OutDir {
+    /// Root folder.
+    pub root: PathBuf,
+    /// Files written, in order.
+    pub files: Vec<PathBuf>,
+}
+
+impl OutDir {
+    /// An output folder at `root` (not created yet).
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Self {
+            root: root.into(),
+            files: Vec::new(),
+        }
+    }
+
+    /// Creates `root/rel`'s folder and the file, records it.
+    pub fn create(&mut self, rel: &str) -> Result<BufWriter<std::fs::File>, CliError> {
+        let path = self.root.join(rel);
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d)
+                .map_err(|e| CliError::Io(format!("{}: {e}", d.display())))?;
+        }
+        let f = std::fs::File::create(&path)
+            .map_err(|e| CliError::Io(format!("{}: {e}", path.display())))?;
+        self.files.push(path);
+        Ok(BufWriter::new(f))
+    }
+
+    /// The path `root/rel` (parent folder created) for writers that open files themselves.
+    pub fn path(&mut self, rel: &str) -> Result<PathBuf, CliError> {
+        let path = self.root.join(rel);
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d)
+                .map_err(|e| CliError::Io(format!("{}: {e}", d.display())))?;
+        }
+        self.files.push(path.clone());
+        Ok(path)
+    }
+}
+
+/// Run-time options from the command line.
+#[derive(Debug, Clone)]
+pub struct RunOpts {
+    /// Show the progress bar.
+    pub progress: bool,
+    /// Print human-readable lines on stdout.
+    pub verbose: bool,
+}
+
+/// What the tank analysis needs.
+#[derive(Debug, Clone)]
+pub struct TankInfo {
+    /// Design wave.
+    pub wave: LinearWave,
+    /// Design height (m).
+    pub height: f64,
+    /// Phase-0 point of the target (m).
+    pub x_target: f64,
+    /// Gauge positions (m).
+    pub gauge_x: Vec<f64>,
+}
+
+/// The result of one simulation.
+pub struct SimOutput {
+    /// Particles (all kinds).
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Steps.
+    pub steps: u64,
+    /// Wall time in the solver (s).
+    pub wall_s: f64,
+    /// Particle-steps per second.
+    pub pss: f64,
+    /// Sample times (s).
+    pub times: Vec<f64>,
+    /// Column labels.
+    pub labels: Vec<String>,
+    /// Columns.
+    pub columns: Vec<Vec<f64>>,
+    /// Tank data (none for a dam break).
+    pub tank: Option<TankInfo>,
+    /// Failure message, if the run stopped early.
+    pub failure: Option<String>,
+}
+
+/// Builds the solver, runs it with gauges, VTK snapshots and progress; writes `gauges.csv`
+/// and the snapshots into `out`.
+pub struct Simulate<'a> {
+    /// Output folder.
+    pub out: &'a mut OutDir,
+    /// Options.
+    pub opts: &'a RunOpts,
+}
+
+fn config_err(e: sphwave::ConfigError) -> CliError {
+    CliError::case(rename(e).to_string())
+}
+
+impl Runner for Simulate<'_> {
+    type Out = Result<SimOutput, CliError>;
+
+    fn run<const D: usize, K, V, I, F>(self, plan: &Plan, setup: Setup<D>, v: V, f: F) -> Self::Out
+    where
+        K: Kernel,
+        V: Viscosity + Default,
+        I: Integrator + Default,
+        F: DensityDiffusion + Default,
+    {
+        let (builder, gauges, level, tank): (SolverBuilder<D, K, V, I, F, f64>, _, _, _) =
+            match setup {
+                Setup::Tank(t) => {
+                    let mut scene = t.build::<f64>().map_err(config_err)?;
+                    let b = scene.solver_builder::<K, V, I, F>().map_err(config_err)?;
+                    let gauges: Vec<(String, SurfaceGauge<D>)> = scene
+                        .gauge_x
+                        .iter()
+                        .zip(&scene.gauges)
+                        .map(|(x, g)| (format!("eta_x{x:.3}"), g.clone()))
+                        .collect();
+                    let info = TankInfo {
+                        wave: scene.wave,
+                        height: scene.height,
+                        x_target: scene.paddle.x_target(),
+                        gauge_x: scene.gauge_x.clone(),
+                    };
+                    (b, gauges, scene.depth, Some(info))
+                }
+                Setup::DamBreak {
+                    tank,
+                    column,
+                    dp,
+                    gauges,
+                } => {
+                    let h = plan.coefh * (D as f64).sqrt() * dp;
+                    let depth = column[D - 1];
+                    let eos = Tait::from_coefsound(plan.coefsound, G, depth, 1000.0, 7.0)
+                        .map_err(config_err)?;
+                    let scene = sphwave::scene::Tank::<D>::new(tank, column, dp, K::SUPPORT * h)
+                        .map_err(|e| CliError::case(format!("dam_break: {e}")))?;
+                    let (p, domain) = scene.build::<f64>(&eos, G).map_err(config_err)?;
+                    let mut g = [0.0; D];
+                    g[D - 1] = -G;
+                    let b = SolverBuilder::new(p, h, eos, domain).gravity(g);
+                    let gs = gauges
+                        .iter()
+                        .map(|&x| {
+                            let mut at = [0.0; D];
+                            at[0] = x;
+                            if D == 3 {
+                                at[1] = 0.5 * tank[1];
+                            }
+                            SurfaceGauge::new(at, 0.0, tank[D - 1], 0.5 * dp, 0.5)
+                                .map(|g| (format!("h_x{x:.3}"), g))
+                        })
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(config_err)?;
+                    (b, gs, 0.0, None)
+                }
+            };
+        let mut solver: Solver<D, K, V, I, F, f64> = builder
+            .viscosity(v)
+            .diffusion(f)
+            .cfl(plan.cfl)
+            .boundary(plan.boundary)
+            .build()
+            .map_err(config_err)?;
+        // Everything is valid: from here on files are written.
+        let mut rec =
+            GaugeRecorder::<f64, D>::new(plan.gauge_interval, level).map_err(config_err)?;
+        for (label, g) in gauges {
+            rec.add_surface(label, g);
+        }
+        let n = solver.particles().len();
+        let fluid = solver.particles().fluid_count();
+        if self.opts.verbose {
+            eprintln!(
+                "{}: {n} particles ({fluid} fluid), {}D, dp = {} m, end time {} s",
+                plan.name, D, plan.dp, plan.end_time
+            );
+        }
+        let progress = Progress::new(self.opts.progress, plan.end_time, &plan.name);
+        let mut next_vtk = 0.0;
+        let mut vtk_index = 0usize;
+        let mut io_error: Option<CliError> = None;
+        let out = &mut *self.out;
+        let tol = 1e-9 * plan.gauge_interval;
+        let result = solver.run_until(plan.end_time, plan.gauge_interval, |s| {
+            rec.sample(s);
+            if let Some(dt_vtk) = plan.vtk_interval {
+                if s.time() >= next_vtk - tol && io_error.is_none() {
+                    let rel = format!("vtk/{}_{vtk_index:04}.vtk", plan.name);
+                    let title = format!("sphwave {} t = {} s", plan.name, s.time());
+                    let r = out.create(&rel).and_then(|mut w| {
+                        write_vtk_legacy(&mut w, s.particles(), &title)
+                            .and_then(|_| w.flush())
+                            .map_err(CliError::from)
+                    });
+                    if let Err(e) = r {
+                        io_error = Some(e);
+                    }
+                    vtk_index += 1;
+                    next_vtk += dt_vtk;
+                }
+            }
+            progress.update(s.time(), plan.end_time, s.stats().particle_steps_per_s());
+        });
+        progress.finish();
+        let failure = match result {
+            Ok(()) => None,
+            Err(SimulationError::Config(e)) => return Err(config_err(e)),
+            Err(e) => Some(e.to_string()),
+        };
+        let mut w = out.create("gauges.csv")?;
+        rec.write_csv(&mut w)?;
+        w.flush()?;
+        if let Some(e) = io_error {
+            return Err(e);
+        }
+        let st = solver.stats();
+        let labels: Vec<String> = rec.labels().iter().map(|s| s.to_string()).collect();
+        let columns = (0..labels.len())
+            .map(|i| rec.column(i).unwrap_or(&[]).to_vec())
+            .collect();
+        Ok(SimOutput {
+            particles: n,
+            fluid,
+            steps: st.steps,
+            wall_s: st.wall_s,
+            pss: st.particle_steps_per_s(),
+            times: rec.times().to_vec(),
+            labels,
+            columns,
+            tank,
+            failure,
+        })
+    }
+}
+
+/// The regular-wave analysis of a run, or why there is none.
+pub fn analyse(plan: &Plan, sim: &SimOutput) -> Result<Vec<HarmonicReport>, String> {
+    let Some(t) = &sim.tank else {
+        return Err("no wave tank".into());
+    };
+    if !plan.regular {
+        return Err("irregular drive: see the spectrum plot".into());
+    }
+    let cols: Vec<&[f64]> = sim.columns.iter().map(|c| c.as_slice()).collect();
+    regular_report(
+        &t.wave,
+        t.height,
+        t.x_target,
+        &t.gauge_x,
+        &cols,
+        plan.gauge_interval,
+        0.0,
+        plan.analysis_periods,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Runs a plan into `out`: simulation, analysis CSV, plots; returns the JSON summary.
+pub fn run_plan(
+    plan: &Plan,
+    out: &mut OutDir,
+    opts: &RunOpts,
+) -> Result<(Value, SimOutput), CliError> {
+    let sim = crate::dispatch::dispatch(
+        plan,
+        Simulate {
+            out: &mut *out,
+            opts,
+        },
+    )?;
+    let analysis = if sim.failure.is_none() {
+        analyse(plan, &sim)
+    } else {
+        Err("the run failed".into())
+    };
+    if let Ok(rep) = &analysis {
+        let mut w = out.create("analysis.csv")?;
+        writeln!(
+            w,
+            "x_m,x_over_lambda,amp_ratio,phase_err_rad,second_ratio,mean_m"
+        )?;
+        for r in rep {
+            writeln!(
+                w,
+                "{},{},{},{},{},{}",
+                r.x, r.x_over_lambda, r.amp_ratio, r.phase_error, r.second_ratio, r.harmonics.mean
+            )?;
+        }
+        w.flush()?;
+    }
+    if plan.plots && !sim.times.is_empty() {
+        plots::run_plots(
+            plan,
+            &sim,
+            analysis.as_ref().ok().map(|v| v.as_slice()),
+            out,
+        )?;
+    }
+    let gauges: Vec<Value> = match &analysis {
+        Ok(rep) => rep
+            .iter()
+            .zip(&sim.labels)
+            .map(|(r, l)| {
+                json!({"label": l, "x_m": r.x, "x_over_lambda": r.x_over_lambda,
+                       "amp_ratio": r.amp_ratio, "phase_error_rad": r.phase_error})
+            })
+            .collect(),
+        Err(_) => Vec::new(),
+    };
+    let summary = json!({
+        "case": plan.name,
+        "dimension": plan.dim,
+        "particles": sim.particles,
+        "fluid_particles": sim.fluid,
+        "steps": sim.steps,
+        "wall_s": sim.wall_s,
+        "particle_steps_per_s": sim.pss,
+        "end_time": plan.end_time,
+        "simulated_time": sim.times.last().copied().unwrap_or(0.0),
+        "files": out.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "gauges": gauges,
+        "analysis_note": analysis.as_ref().err(),
+        "failure": sim.failure,
+    });
+    Ok((summary, sim))
+}
+
+/// Prints the human summary of a run to stderr.
+pub fn print_summary(summary: &Value, out: &Path) {
+    let g = |k: &str| summary.get(k).cloned().unwrap_or(Value::Null);
+    eprintln!(
+        "{}: {} particles, {} steps in {:.1} s ({:.3e} particle-steps/s); outputs in {}",
+        g("case").as_str().unwrap_or(""),
+        g("particles"),
+        g("steps"),
+        g("wall_s").as_f64().unwrap_or(0.0),
+        g("particle_steps_per_s").as_f64().unwrap_or(0.0),
+        out.display()
+    );
+    if let Some(gs) = summary.get("gauges").and_then(|v| v.as_array()) {
+        if !gs.is_empty() {
+            eprintln!("  x/lambda  amp_ratio  phase_err(rad)");
+        }
+        for r in gs {
+            eprintln!(
+                "  {:8.2}  {:9.3}  {:14.3}",
+                r["x_over_lambda"].as_f64().unwrap_or(f64::NAN),
+                r["amp_ratio"].as_f64().unwrap_or(f64::NAN),
+                r["phase_error_rad"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
+    }
+    if let Some(n) = summary.get("analysis_note").and_then(|v| v.as_str()) {
+        eprintln!("  analysis: {n}");
+    }
+}

@@ -1,0 +1,1086 @@
+//! From a parsed [`Case`] to a checked [`Plan`]: every problem is collected (not only the
+//! first), each naming its TOML path, the value and the allowed range. The library's own
+//! checks ([`ConfigError`]) are reused by calling its setters on a copy, and their field names
+//! are mapped onto the TOML paths ([`toml_path`]).
+
+use crate::case::{Case, WaveSection};
+use sphwave::ConfigError;
+use sphwave::calibration::{FocusedGroup, Record};
+use sphwave::kernel::{CubicSpline, WendlandC2};
+use sphwave::solver::{BoundaryMethod, Slip};
+use sphwave::tank::{Absorber, Drive, Sides, WaveTank};
+use sphwave::wave::synthesis::{Band, focused_group, random_sea};
+use sphwave::wave::{
+    G, JonswapNormalisation, LinearWave, MotionSeries, PaddleOrder, Spacing, Spectrum,
+};
+use std::path::Path;
+
+/// Kernel choice (compile-time type chosen in [`crate::dispatch`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KernelName {
+    /// [`WendlandC2`].
+    WendlandC2,
+    /// [`CubicSpline`].
+    CubicSpline,
+}
+
+/// Viscosity choice with its coefficient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViscName {
+    /// Laminar, `nu` (m^2/s).
+    Laminar(f64),
+    /// Artificial, `alpha`.
+    Artificial(f64),
+}
+
+/// Density diffusion choice with its `delta`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DiffName {
+    /// Fourtakas et al. (2019).
+    Fourtakas(f64),
+    /// Molteni & Colagrossi (2009).
+    Molteni(f64),
+    /// None.
+    None,
+}
+
+/// Integrator choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegName {
+    /// Symplectic.
+    Symplectic,
+    /// Verlet.
+    Verlet,
+}
+
+/// The physical set-up.
+#[derive(Debug, Clone)]
+pub enum Geometry {
+    /// A 2D wave tank.
+    Tank2(WaveTank<2>),
+    /// A 3D wave flume.
+    Tank3(WaveTank<3>),
+    /// A dam break: box and column sizes (m), last axis vertical.
+    DamBreak {
+        /// Box (inner) size.
+        tank: Vec<f64>,
+        /// Water column size.
+        column: Vec<f64>,
+        /// Spacing (m).
+        dp: f64,
+        /// Gauge positions (m).
+        gauges: Vec<f64>,
+    },
+}
+
+/// The calibration target.
+#[derive(Debug, Clone)]
+pub enum CalTarget {
+    /// A regular wave (height, period).
+    Regular {
+        /// Height (m).
+        height: f64,
+        /// Period (s).
+        period: f64,
+    },
+    /// A focused group at the control point.
+    Focused(FocusedGroup),
+    /// A measured record at the control point.
+    Record(Record),
+}
+
+/// A checked calibration.
+#[derive(Debug, Clone)]
+pub struct CalPlan {
+    /// `None`: SPH; `Some((gain, lag))`: the linear surrogate.
+    pub surrogate: Option<(f64, f64)>,
+    /// Control point (m).
+    pub control_x: f64,
+    /// Target.
+    pub target: CalTarget,
+    /// Most iterations.
+    pub max_iterations: usize,
+    /// Amplitude tolerance.
+    pub tolerance: f64,
+    /// Phase tolerance (rad).
+    pub phase_tolerance: f64,
+    /// Correct the phase (regular).
+    pub correct_phase: bool,
+    /// The calibrated band (irregular targets).
+    pub band: Option<Band>,
+}
+
+/// A checked case, ready to run.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Case name.
+    pub name: String,
+    /// 2 or 3.
+    pub dim: usize,
+    /// Kernel.
+    pub kernel: KernelName,
+    /// Viscosity.
+    pub visc: ViscName,
+    /// Density diffusion.
+    pub diff: DiffName,
+    /// Integrator.
+    pub integ: IntegName,
+    /// CFL number.
+    pub cfl: f64,
+    /// Wall condition.
+    pub boundary: BoundaryMethod,
+    /// Set-up.
+    pub geometry: Geometry,
+    /// Simulated time (s).
+    pub end_time: f64,
+    /// Gauge sampling interval (s).
+    pub gauge_interval: f64,
+    /// Periods analysed (regular).
+    pub analysis_periods: f64,
+    /// VTK interval (s), if any.
+    pub vtk_interval: Option<f64>,
+    /// PNG plots.
+    pub plots: bool,
+    /// Regular-wave analysis applies.
+    pub regular: bool,
+    /// Design height, period, depth (m, s, m), spacing, coefh, coefsound (for reports).
+    pub height: f64,
+    /// Design period (s).
+    pub period: f64,
+    /// Depth (m).
+    pub depth: f64,
+    /// Spacing (m).
+    pub dp: f64,
+    /// coefh.
+    pub coefh: f64,
+    /// coefsound.
+    pub coefsound: f64,
+    /// Calibration, if the case has one.
+    pub calibration: Option<CalPlan>,
+}
+
+/// Collected problems.
+#[derive(Default)]
+pub struct Problems(pub Vec<String>);
+
+impl Problems {
+    fn push(&mut self, msg: impl Into<String>) {
+        self.0.push(msg.into());
+    }
+    fn config(&mut self, e: ConfigError) {
+        self.0.push(rename(e).to_string());
+    }
+    fn range(&mut self, path: &str, v: f64, ok: bool, allowed: &str) {
+        if !(ok && v.is_finite()) {
+            self.push(format!("{path} = {v}: must be {allowed}"));
+        }
+    }
+    fn unused(&mut self, path: &str, present: bool, why: &str) {
+        if present {
+            self.push(format!("{path}: not used {why} (remove it)"));
+        }
+    }
+}
+
+/// The library's field name as its TOML path.
+pub fn toml_path(field: &str) -> String {
+    let map: &[(&str, &str)] = &[
+        ("absorber.start", "tank.absorber.start_over_lambda"),
+        ("absorber.end", "tank.absorber.end_over_lambda"),
+        ("absorber.beta", "tank.absorber.beta"),
+        ("absorber.toe", "tank.absorber.toe_over_lambda"),
+        ("absorber.slope", "tank.absorber.slope"),
+        ("gauge.threshold", "gauges.threshold"),
+        ("viscosity.alpha", "numerics.alpha"),
+        ("viscosity.nu", "numerics.nu"),
+        ("diffusion.delta", "numerics.delta"),
+        ("cfl", "numerics.cfl"),
+        ("hs", "wave.hs"),
+        ("fp", "wave.fp"),
+        ("gamma", "wave.gamma"),
+        ("f_lo", "wave.f_lo"),
+        ("f_hi", "wave.f_hi"),
+        ("crest", "wave.crest"),
+        ("t_focus", "wave.t_focus"),
+        ("g", "gravity"),
+    ];
+    if let Some(rest) = field.strip_prefix("gauges[") {
+        return format!("gauges.x_over_lambda[{rest}");
+    }
+    map.iter()
+        .find(|(a, _)| *a == field)
+        .map_or_else(|| field.to_string(), |(_, b)| b.to_string())
+}
+
+/// Rewrites the field of a library error as its TOML path.
+pub fn rename(e: ConfigError) -> ConfigError {
+    match e {
+        ConfigError::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => ConfigError::OutOfRange {
+            field: toml_path(&field),
+            value,
+            allowed,
+        },
+        ConfigError::Invalid { field, reason } => ConfigError::Invalid {
+            field: toml_path(&field),
+            reason,
+        },
+        other => other,
+    }
+}
+
+fn choice<'a>(p: &mut Problems, path: &str, v: &'a str, allowed: &[&'a str]) -> Option<&'a str> {
+    if allowed.contains(&v) {
+        Some(v)
+    } else {
+        p.push(format!(
+            "{path} = \"{v}\": must be one of {}",
+            allowed
+                .iter()
+                .map(|a| format!("\"{a}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        None
+    }
+}
+
+/// Applies a fallible setter to a copy; on error keeps the tank and records the problem.
+fn apply<const D: usize>(
+    p: &mut Problems,
+    tank: &mut WaveTank<D>,
+    f: impl FnOnce(WaveTank<D>) -> Result<WaveTank<D>, ConfigError>,
+) {
+    match f(tank.clone()) {
+        Ok(t) => *tank = t,
+        Err(e) => p.config(e),
+    }
+}
+
+/// Supported type combinations (see `dispatch.rs`): in 3D only Wendland C2 + Symplectic with
+/// Fourtakas diffusion.
+fn check_combination(p: &mut Problems, dim: usize, plan: (KernelName, DiffName, IntegName)) {
+    if dim == 3 {
+        if plan.0 != KernelName::WendlandC2 {
+            p.push("numerics.kernel: 3D cases support \"wendland_c2\" only");
+        }
+        if plan.2 != IntegName::Symplectic {
+            p.push("numerics.integrator: 3D cases support \"symplectic\" only");
+        }
+        if !matches!(plan.1, DiffName::Fourtakas(_)) {
+            p.push("numerics.diffusion: 3D cases support \"fourtakas\" only");
+        }
+    }
+}
+
+/// Checks a case. `base` is the case file's folder (for relative paths); `end_time` overrides
+/// the file's.
+pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan, Vec<String>> {
+    let mut p = Problems::default();
+    let dim = case.dimension.unwrap_or(2);
+    if dim != 2 && dim != 3 {
+        p.push(format!("dimension = {dim}: must be 2 or 3"));
+    }
+    let n = &case.numerics;
+    let kernel = choice(
+        &mut p,
+        "numerics.kernel",
+        &n.kernel,
+        &["wendland_c2", "cubic_spline"],
+    )
+    .map(|k| match k {
+        "cubic_spline" => KernelName::CubicSpline,
+        _ => KernelName::WendlandC2,
+    });
+    let visc = match choice(
+        &mut p,
+        "numerics.viscosity",
+        &n.viscosity,
+        &["laminar", "artificial"],
+    ) {
+        Some("laminar") => {
+            p.unused("numerics.alpha", n.alpha.is_some(), "by laminar viscosity");
+            let nu = n.nu.unwrap_or(1e-6);
+            match sphwave::physics::Laminar::new(nu) {
+                Ok(_) => Some(ViscName::Laminar(nu)),
+                Err(e) => {
+                    p.config(e);
+                    None
+                }
+            }
+        }
+        Some(_) => {
+            p.unused("numerics.nu", n.nu.is_some(), "by artificial viscosity");
+            let a = n.alpha.unwrap_or(0.01);
+            match sphwave::physics::Artificial::new(a, 1.0) {
+                Ok(_) => Some(ViscName::Artificial(a)),
+                Err(e) => {
+                    p.config(e);
+                    None
+                }
+            }
+        }
+        None => None,
+    };
+    let delta = n.delta.unwrap_or(0.1);
+    let diff = match choice(
+        &mut p,
+        "numerics.diffusion",
+        &n.diffusion,
+        &["fourtakas", "molteni", "none"],
+    ) {
+        Some("none") => {
+            p.unused(
+                "numerics.delta",
+                n.delta.is_some(),
+                "without density diffusion",
+            );
+            Some(DiffName::None)
+        }
+        Some(k) => match sphwave::physics::Fourtakas::new(delta) {
+            Ok(_) if k == "fourtakas" => Some(DiffName::Fourtakas(delta)),
+            Ok(_) => Some(DiffName::Molteni(delta)),
+            Err(e) => {
+                p.config(e);
+                None
+            }
+        },
+        None => None,
+    };
+    let integ = choice(
+        &mut p,
+        "numerics.integrator",
+        &n.integrator,
+        &["symplectic", "verlet"],
+    )
+    .map(|k| match k {
+        "verlet" => IntegName::Verlet,
+        _ => IntegName::Symplectic,
+    });
+    let boundary = choice(
+        &mut p,
+        "numerics.boundary",
+        &n.boundary,
+        &["mdbc_noslip", "mdbc", "mdbc_freeslip", "dbc"],
+    )
+    .map(|b| match b {
+        "dbc" => BoundaryMethod::Dbc,
+        "mdbc" => BoundaryMethod::Mdbc(Slip::WallVelocity),
+        "mdbc_freeslip" => BoundaryMethod::Mdbc(Slip::FreeSlip),
+        _ => BoundaryMethod::Mdbc(Slip::NoSlip),
+    });
+    p.range(
+        "numerics.cfl",
+        n.cfl,
+        n.cfl > 0.0 && n.cfl <= 1.0,
+        "in (0, 1]",
+    );
+    if n.shifting {
+        p.push(
+            "numerics.shifting = true: particle shifting is not available in this build of \
+             sphwave (the solver has no shifting option yet); set it to false",
+        );
+    }
+    if let (Some(k), Some(d), Some(i)) = (kernel, diff, integ) {
+        check_combination(&mut p, dim, (k, d, i));
+    }
+    let g = &case.gauges;
+    if let Some(t) = g.threshold {
+        p.range("gauges.threshold", t, t > 0.0 && t < 1.0, "in (0, 1)");
+    }
+    if let Some(a) = g.analysis_periods {
+        p.range("gauges.analysis_periods", a, a >= 1.0, "finite and >= 1");
+    }
+    if let Some(t) = end_time.or(case.end_time) {
+        p.range(
+            if end_time.is_some() {
+                "--end-time"
+            } else {
+                "end_time"
+            },
+            t,
+            t > 0.0,
+            "finite and > 0",
+        );
+    }
+    let vtk_interval = match case.output.vtk_interval {
+        Some(v) if v == 0.0 => None,
+        Some(v) => {
+            p.range("output.vtk_interval", v, v > 0.0, "finite and >= 0");
+            Some(v)
+        }
+        None => None,
+    };
+
+    // The set-up.
+    let mut info = (0.0, 0.0, 0.0, 0.0, false);
+    let geometry = match (&case.tank, &case.wave, &case.dam_break) {
+        (_, _, Some(db)) => {
+            p.unused("tank", case.tank.is_some(), "by a dam break");
+            p.unused("wave", case.wave.is_some(), "by a dam break");
+            p.unused(
+                "gauges.x_over_lambda",
+                g.x_over_lambda.is_some(),
+                "by a dam break (use gauges.x, m)",
+            );
+            p.unused("calibration", case.calibration.is_some(), "by a dam break");
+            for (name, v) in [
+                ("dam_break.tank", &db.tank),
+                ("dam_break.column", &db.column),
+            ] {
+                if v.len() != dim {
+                    p.push(format!(
+                        "{name}: {} values given, must be {dim} (the dimension)",
+                        v.len()
+                    ));
+                }
+                for (k, x) in v.iter().enumerate() {
+                    p.range(&format!("{name}[{k}]"), *x, *x > 0.0, "finite and > 0");
+                }
+            }
+            for (k, (c, t)) in db.column.iter().zip(&db.tank).enumerate() {
+                if c > t {
+                    p.push(format!(
+                        "dam_break.column[{k}] = {c}: must be <= dam_break.tank[{k}] = {t}"
+                    ));
+                }
+            }
+            let dp = n.dp.unwrap_or(0.02);
+            p.range("numerics.dp", dp, dp > 0.0, "finite and > 0");
+            p.unused(
+                "numerics.particles_per_height",
+                n.particles_per_height.is_some(),
+                "by a dam break",
+            );
+            if let Some(h) = db.column.last() {
+                if *h / dp < 4.0 || *h / dp > 2000.0 {
+                    p.push(format!(
+                        "numerics.dp = {dp}: must give 4 to 2000 particles over the column \
+                         height {h}"
+                    ));
+                }
+                info = (*h, 0.0, *h, dp, false);
+            }
+            let xs = g.x.clone().unwrap_or_default();
+            for (i, x) in xs.iter().enumerate() {
+                let len = db.tank.first().copied().unwrap_or(0.0);
+                p.range(
+                    &format!("gauges.x[{i}]"),
+                    *x,
+                    *x > 0.0 && *x < len,
+                    "in (0, dam_break.tank[0])",
+                );
+            }
+            Some(Geometry::DamBreak {
+                tank: db.tank.clone(),
+                column: db.column.clone(),
+                dp,
+                gauges: xs,
+            })
+        }
+        (Some(_), Some(w), None) | (None, Some(w), None) => {
+            p.unused(
+                "gauges.x",
+                g.x.is_some(),
+                "by a wave tank (use gauges.x_over_lambda)",
+            );
+            match dim {
+                3 => tank_for::<3>(case, w, base, kernel, &mut p).map(|t| {
+                    info = tank_info(&t, w);
+                    Geometry::Tank3(t)
+                }),
+                _ => tank_for::<2>(case, w, base, kernel, &mut p).map(|t| {
+                    info = tank_info(&t, w);
+                    Geometry::Tank2(t)
+                }),
+            }
+        }
+        (_, None, None) => {
+            p.push("wave: missing (a case needs a [wave] section, or a [dam_break] section)");
+            None
+        }
+    };
+    let (height, period, depth, dp, regular) = info;
+    let interval = g
+        .interval
+        .unwrap_or(if regular { period / 40.0 } else { 0.01 });
+    p.range(
+        "gauges.interval",
+        interval,
+        interval > 0.0,
+        "finite and > 0",
+    );
+    if let Some(v) = vtk_interval {
+        if v < interval {
+            p.push(format!(
+                "output.vtk_interval = {v}: must be >= gauges.interval = {interval} (snapshots \
+                 are taken at gauge samples)"
+            ));
+        }
+    }
+    let default_end = match &case.wave {
+        Some(w) if regular => w.periods.unwrap_or(8.0) * period,
+        Some(w) => w.duration.unwrap_or(20.0 * period.max(1e-9)),
+        None => 1.0,
+    };
+    if let Some(per) = case.wave.as_ref().and_then(|w| w.periods) {
+        p.range("wave.periods", per, per > 0.0, "finite and > 0");
+    }
+    let end = end_time.or(case.end_time).unwrap_or(default_end);
+    let calibration = match (&case.calibration, &case.wave) {
+        (Some(c), Some(w)) => calibration_plan(c, w, base, depth, &mut p),
+        _ => None,
+    };
+    if !p.0.is_empty() {
+        return Err(p.0);
+    }
+    let (Some(kernel), Some(visc), Some(diff), Some(integ), Some(boundary), Some(geometry)) =
+        (kernel, visc, diff, integ, boundary, geometry)
+    else {
+        return Err(vec!["case: invalid (no detail recorded)".into()]);
+    };
+    Ok(Plan {
+        name: case.name.clone().unwrap_or_else(|| "case".into()),
+        dim,
+        kernel,
+        visc,
+        diff,
+        integ,
+        cfl: n.cfl,
+        boundary,
+        geometry,
+        end_time: end,
+        gauge_interval: interval,
+        analysis_periods: g.analysis_periods.unwrap_or(3.0),
+        vtk_interval,
+        plots: case.output.plots.unwrap_or(true),
+        regular,
+        height,
+        period,
+        depth,
+        dp,
+        coefh: n.coefh,
+        coefsound: n.coefsound,
+        calibration,
+    })
+}
+
+fn tank_info<const D: usize>(t: &WaveTank<D>, w: &WaveSection) -> (f64, f64, f64, f64, bool) {
+    (
+        t.height(),
+        t.period(),
+        t.resolved_depth().unwrap_or(f64::NAN),
+        t.resolved_dp(),
+        w.kind.as_deref().unwrap_or("regular") == "regular",
+    )
+}
+
+/// Design height and period of the wave section (spectra: `hs`, `1 / fp`).
+fn design(w: &WaveSection, p: &mut Problems, kind: &str) -> (f64, f64) {
+    let (h, t) = match kind {
+        "spectrum" | "focused" => (
+            w.height.or(w.hs).unwrap_or(f64::NAN),
+            w.period.or(w.fp.map(|f| 1.0 / f)).unwrap_or(f64::NAN),
+        ),
+        _ => (w.height.unwrap_or(f64::NAN), w.period.unwrap_or(f64::NAN)),
+    };
+    let (hname, tname) = match kind {
+        "spectrum" | "focused" => ("wave.height (or wave.hs)", "wave.period (or wave.fp)"),
+        _ => ("wave.height", "wave.period"),
+    };
+    p.range(hname, h, h > 0.0, "finite and > 0 (m)");
+    p.range(tname, t, t > 0.0, "finite and > 0 (s)");
+    (h, t)
+}
+
+fn spectrum_of(w: &WaveSection, p: &mut Problems) -> Option<Spectrum> {
+    let hs = w.hs.unwrap_or(f64::NAN);
+    let fp = w.fp.unwrap_or(f64::NAN);
+    if w.hs.is_none() {
+        p.push("wave.hs: missing (significant height, m)");
+    }
+    if w.fp.is_none() {
+        p.push("wave.fp: missing (peak frequency, Hz)");
+    }
+    let r = match choice(
+        p,
+        "wave.spectrum",
+        w.spectrum.as_deref().unwrap_or("jonswap"),
+        &["jonswap", "pm"],
+    )? {
+        "pm" => {
+            p.unused(
+                "wave.gamma",
+                w.gamma.is_some(),
+                "by a Pierson-Moskowitz spectrum",
+            );
+            Spectrum::pierson_moskowitz(hs, fp)
+        }
+        _ => Spectrum::jonswap(hs, fp, w.gamma.unwrap_or(3.3), JonswapNormalisation::Goda),
+    };
+    if w.hs.is_none() || w.fp.is_none() {
+        return None;
+    }
+    r.map_err(|e| p.config(e)).ok()
+}
+
+fn band_of(w: &WaveSection, p: &mut Problems) -> Option<Band> {
+    let fp = w.fp?;
+    Band::new(w.f_lo.unwrap_or(0.5 * fp), w.f_hi.unwrap_or(2.0 * fp))
+        .map_err(|e| p.config(e))
+        .ok()
+}
+
+fn tank_for<const D: usize>(
+    case: &Case,
+    w: &WaveSection,
+    base: &Path,
+    kernel: Option<KernelName>,
+    p: &mut Problems,
+) -> Option<WaveTank<D>> {
+    let kind = w.kind.as_deref().unwrap_or("regular");
+    let kind = choice(
+        p,
+        "wave.kind",
+        kind,
+        &["regular", "spectrum", "focused", "motion_file"],
+    )?;
+    let t = case.tank.clone().unwrap_or_default();
+    let (h, period) = design(w, p, kind);
+    let is = |k: &str| kind == k;
+    let spectral = is("spectrum") || is("focused");
+    p.unused(
+        "wave.order",
+        w.order.is_some() && !is("regular"),
+        "by this wave.kind",
+    );
+    for (path, v) in [
+        ("wave.spectrum", w.spectrum.is_some()),
+        ("wave.hs", w.hs.is_some()),
+        ("wave.fp", w.fp.is_some()),
+        ("wave.gamma", w.gamma.is_some()),
+        ("wave.f_lo", w.f_lo.is_some()),
+        ("wave.f_hi", w.f_hi.is_some()),
+        ("wave.target_x", w.target_x.is_some()),
+    ] {
+        p.unused(path, v && !spectral, "by this wave.kind");
+    }
+    p.unused(
+        "wave.components",
+        w.components.is_some() && !is("spectrum"),
+        "by this wave.kind",
+    );
+    p.unused(
+        "wave.seed",
+        w.seed.is_some() && !is("spectrum"),
+        "by this wave.kind",
+    );
+    p.unused(
+        "wave.crest",
+        w.crest.is_some() && !is("focused"),
+        "by this wave.kind",
+    );
+    p.unused(
+        "wave.t_focus",
+        w.t_focus.is_some() && !is("focused"),
+        "by this wave.kind",
+    );
+    p.unused(
+        "wave.file",
+        w.file.is_some() && !is("motion_file"),
+        "by this wave.kind",
+    );
+    p.unused(
+        "wave.periods",
+        w.periods.is_some() && !is("regular"),
+        "by this wave.kind (use end_time)",
+    );
+    if !(h > 0.0 && period > 0.0 && h.is_finite() && period.is_finite()) {
+        return None;
+    }
+    let depth = match t.depth {
+        Some(d) => {
+            p.range("tank.depth", d, d > 0.0, "finite and > 0");
+            d
+        }
+        None => match LinearWave::depth_equal_to_wavelength(period, G) {
+            Ok(l) => l.depth(),
+            Err(e) => {
+                p.config(e);
+                return None;
+            }
+        },
+    };
+    let target_x = w.target_x.unwrap_or(0.0);
+    let drive = match kind {
+        "regular" => {
+            let order = choice(
+                p,
+                "wave.order",
+                w.order.as_deref().unwrap_or("first"),
+                &["first", "second"],
+            )?;
+            Drive::Regular(if order == "second" {
+                PaddleOrder::Second
+            } else {
+                PaddleOrder::First
+            })
+        }
+        "spectrum" | "focused" => {
+            let spec = spectrum_of(w, p);
+            let band = band_of(w, p);
+            let (spec, band) = (spec?, band?);
+            if !(depth > 0.0) {
+                return None;
+            }
+            let sea = if kind == "spectrum" {
+                let nc = w.components.unwrap_or(64);
+                if nc == 0 || nc > 10_000 {
+                    p.push(format!("wave.components = {nc}: must be in [1, 10000]"));
+                    return None;
+                }
+                random_sea(
+                    &spec,
+                    band,
+                    nc,
+                    Spacing::Equal,
+                    w.seed.unwrap_or(1),
+                    target_x,
+                    depth,
+                    G,
+                )
+            } else {
+                if w.crest.is_none() {
+                    p.push("wave.crest: missing (linear crest amplitude at the focus, m)");
+                }
+                if w.t_focus.is_none() {
+                    p.push("wave.t_focus: missing (focus time, s)");
+                }
+                let (Some(crest), Some(tf)) = (w.crest, w.t_focus) else {
+                    return None;
+                };
+                let dur = w.duration.unwrap_or(2.0 * tf);
+                focused_group(
+                    &spec,
+                    band,
+                    0,
+                    Spacing::FftBins { duration: dur },
+                    crest,
+                    target_x,
+                    tf,
+                    depth,
+                    G,
+                )
+            };
+            match sea {
+                Ok(s) => Drive::Components(s.components_at(target_x)),
+                Err(e) => {
+                    p.config(e);
+                    return None;
+                }
+            }
+        }
+        _ => {
+            let Some(file) = &w.file else {
+                p.push("wave.file: missing (a two-column `time position` file)");
+                return None;
+            };
+            let path = base.join(file);
+            let read = std::fs::File::open(&path)
+                .map_err(|e| e.to_string())
+                .and_then(|f| {
+                    MotionSeries::read(std::io::BufReader::new(f)).map_err(|e| e.to_string())
+                });
+            match read {
+                Ok(s) => Drive::Series(s),
+                Err(e) => {
+                    p.push(format!("wave.file = \"{}\": {e}", path.display()));
+                    return None;
+                }
+            }
+        }
+    };
+    let mut tank = match WaveTank::<D>::new(h, period, drive) {
+        Ok(t) => t,
+        Err(e) => {
+            p.config(e);
+            return None;
+        }
+    };
+    tank = match kernel {
+        Some(KernelName::CubicSpline) => tank.for_kernel::<CubicSpline>(),
+        _ => tank.for_kernel::<WendlandC2>(),
+    };
+    apply(p, &mut tank, |x| x.depth(depth));
+    if spectral {
+        apply(p, &mut tank, |x| x.target_x(target_x));
+    }
+    let n = &case.numerics;
+    if let Some(dp) = n.dp {
+        apply(p, &mut tank, |x| x.dp(dp));
+        p.unused(
+            "numerics.particles_per_height",
+            n.particles_per_height.is_some(),
+            "when numerics.dp is given",
+        );
+    } else if let Some(k) = n.particles_per_height {
+        apply(p, &mut tank, |x| x.particles_per_height(k));
+    }
+    apply(p, &mut tank, |x| x.coefh(n.coefh));
+    apply(p, &mut tank, |x| x.coefsound(n.coefsound));
+    match t.paddle.as_deref() {
+        None | Some("piston") => {}
+        Some("flap") => tank = tank.flap(),
+        Some(o) => {
+            choice(p, "tank.paddle", o, &["piston", "flap"]);
+        }
+    }
+    if let Some(f) = t.freeboard {
+        apply(p, &mut tank, |x| x.freeboard(f));
+    }
+    if let Some(b) = t.back {
+        apply(p, &mut tank, |x| x.back(b));
+    }
+    if D == 3 {
+        let sides = match t.sides.as_deref().unwrap_or("periodic") {
+            "walls" => Some(Sides::Walls),
+            "periodic" => Some(Sides::Periodic),
+            o => {
+                choice(p, "tank.sides", o, &["walls", "periodic"]);
+                None
+            }
+        };
+        match (t.width, sides) {
+            (Some(wd), Some(s)) => apply(p, &mut tank, |x| x.width(wd, s)),
+            (None, _) => p.push("tank.width: missing (a 3D flume needs a width, m)"),
+            _ => {}
+        }
+    } else {
+        p.unused("tank.width", t.width.is_some(), "in 2D");
+        p.unused("tank.sides", t.sides.is_some(), "in 2D");
+    }
+    if let Some(a) = &t.absorber {
+        let absorber = match a.kind.as_deref().unwrap_or("damping") {
+            "damping" => {
+                p.unused(
+                    "tank.absorber.toe_over_lambda",
+                    a.toe_over_lambda.is_some(),
+                    "by a damping zone",
+                );
+                p.unused(
+                    "tank.absorber.slope",
+                    a.slope.is_some(),
+                    "by a damping zone",
+                );
+                Some(Absorber::Damping {
+                    start: a.start_over_lambda.unwrap_or(3.0),
+                    end: a.end_over_lambda.unwrap_or(5.0),
+                    beta: a.beta.unwrap_or(5.0),
+                })
+            }
+            "beach" => {
+                p.unused(
+                    "tank.absorber.start_over_lambda",
+                    a.start_over_lambda.is_some(),
+                    "by a beach",
+                );
+                p.unused(
+                    "tank.absorber.end_over_lambda",
+                    a.end_over_lambda.is_some(),
+                    "by a beach",
+                );
+                p.unused("tank.absorber.beta", a.beta.is_some(), "by a beach");
+                Some(Absorber::Beach {
+                    toe: a.toe_over_lambda.unwrap_or(2.0),
+                    slope: a.slope.unwrap_or(0.1),
+                })
+            }
+            "none" => Some(Absorber::None),
+            o => {
+                choice(p, "tank.absorber.kind", o, &["damping", "beach", "none"]);
+                None
+            }
+        };
+        if let Some(ab) = absorber {
+            apply(p, &mut tank, |x| x.absorber(ab));
+        }
+    }
+    let g = &case.gauges;
+    if let Some(xs) = &g.x_over_lambda {
+        apply(p, &mut tank, |x| x.gauges(xs));
+    }
+    if let Some(th) = g.threshold {
+        apply(p, &mut tank, |x| x.gauge_threshold(th));
+    }
+    if let Some(r) = w.ramp_periods {
+        apply(p, &mut tank, |x| x.ramp_periods(r));
+    }
+    // The paddle signal covers the run plus one period (then the paddle holds still).
+    let end = case.end_time.unwrap_or(match kind {
+        "regular" => w.periods.unwrap_or(8.0) * period,
+        _ => w.duration.unwrap_or(20.0 * period),
+    });
+    let dur = w.duration.unwrap_or(end + period).max(end + period);
+    if dur.is_finite() && dur > 0.0 {
+        apply(p, &mut tank, |x| x.duration(dur));
+    }
+    Some(tank)
+}
+
+fn calibration_plan(
+    c: &crate::case::CalibrationSection,
+    w: &WaveSection,
+    base: &Path,
+    depth: f64,
+    p: &mut Problems,
+) -> Option<CalPlan> {
+    let surrogate = match choice(
+        p,
+        "calibration.flume",
+        c.flume.as_deref().unwrap_or("sph"),
+        &["sph", "surrogate"],
+    )? {
+        "surrogate" => {
+            let gain = c.gain.unwrap_or(0.85);
+            let lag = c.phase_lag.unwrap_or(0.3);
+            p.range(
+                "calibration.gain",
+                gain,
+                gain > 0.0 && gain <= 10.0,
+                "in (0, 10]",
+            );
+            p.range(
+                "calibration.phase_lag",
+                lag,
+                lag.abs() <= std::f64::consts::PI,
+                "in [-pi, pi]",
+            );
+            Some((gain, lag))
+        }
+        _ => {
+            p.unused("calibration.gain", c.gain.is_some(), "by the SPH flume");
+            p.unused(
+                "calibration.phase_lag",
+                c.phase_lag.is_some(),
+                "by the SPH flume",
+            );
+            None
+        }
+    };
+    let Some(control_x) = c.control_x else {
+        p.push("calibration.control_x: missing (control point, m from the paddle)");
+        return None;
+    };
+    p.range(
+        "calibration.control_x",
+        control_x,
+        control_x > 0.0,
+        "finite and > 0 (m)",
+    );
+    let max_iterations = c.max_iterations.unwrap_or(5);
+    if !(1..=100).contains(&max_iterations) {
+        p.push(format!(
+            "calibration.max_iterations = {max_iterations}: must be in [1, 100]"
+        ));
+    }
+    let tolerance = c.tolerance.unwrap_or(0.05);
+    p.range(
+        "calibration.tolerance",
+        tolerance,
+        tolerance > 0.0 && tolerance < 1.0,
+        "in (0, 1)",
+    );
+    let phase_tolerance = c.phase_tolerance.unwrap_or(std::f64::consts::PI / 18.0);
+    p.range(
+        "calibration.phase_tolerance",
+        phase_tolerance,
+        phase_tolerance > 0.0 && phase_tolerance <= std::f64::consts::PI,
+        "in (0, pi]",
+    );
+    let kind = w.kind.as_deref().unwrap_or("regular");
+    let target = match choice(
+        p,
+        "calibration.target",
+        c.target.as_deref().unwrap_or("wave"),
+        &["wave", "record"],
+    )? {
+        "record" => {
+            let Some(file) = &c.record else {
+                p.push("calibration.record: missing (a two-column `time elevation` file)");
+                return None;
+            };
+            let path = base.join(file);
+            match std::fs::File::open(&path)
+                .map_err(|e| e.to_string())
+                .and_then(|f| Record::read(std::io::BufReader::new(f)).map_err(|e| e.to_string()))
+            {
+                Ok(r) => CalTarget::Record(r),
+                Err(e) => {
+                    p.push(format!("calibration.record = \"{}\": {e}", path.display()));
+                    return None;
+                }
+            }
+        }
+        _ => match kind {
+            "regular" => CalTarget::Regular {
+                height: w.height?,
+                period: w.period?,
+            },
+            "focused" => {
+                let spectrum = spectrum_of(w, &mut Problems::default())?;
+                let band = band_of(w, &mut Problems::default())?;
+                let tf = w.t_focus?;
+                let g = FocusedGroup {
+                    spectrum,
+                    band,
+                    crest: w.crest?,
+                    t_focus: tf,
+                    duration: c.duration.unwrap_or(2.0 * tf),
+                    dt: c.dt.unwrap_or(0.05),
+                    bound_waves: false,
+                };
+                if let Err(e) = g.validate() {
+                    let e = match e {
+                        ConfigError::OutOfRange {
+                            field,
+                            value,
+                            allowed,
+                        } => ConfigError::OutOfRange {
+                            field: format!("calibration.{field}"),
+                            value,
+                            allowed,
+                        },
+                        other => other,
+                    };
+                    p.config(e);
+                }
+                CalTarget::Focused(g)
+            }
+            o => {
+                p.push(format!(
+                    "calibration.target = \"wave\": wave.kind = \"{o}\" cannot be a target \
+                     (use \"regular\" or \"focused\", or calibration.target = \"record\")"
+                ));
+                return None;
+            }
+        },
+    };
+    let _ = depth;
+    let band = band_of(w, &mut Problems::default());
+    if matches!(target, CalTarget::Record(_)) && band.is_none() {
+        p.push("calibration.target = \"record\": needs wave.fp (and optionally wave.f_lo, wave.f_hi) for the calibrated band");
+    }
+    Some(CalPlan {
+        band,
+        surrogate,
+        control_x,
+        target,
+        max_iterations,
+        tolerance,
+        phase_tolerance,
+        correct_phase: c.correct_phase.unwrap_or(false),
+    })
+}

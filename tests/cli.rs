@@ -1,0 +1,446 @@
+//! Integration tests of the `sphwave` command (built with the default `cli` feature).
+
+#![cfg(feature = "cli")]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_sphwave");
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphwave-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn sphwave(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the sphwave binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn default_case() -> String {
+    std::fs::read_to_string(Path::new(ROOT).join("cases/default.toml")).unwrap()
+}
+
+/// `text` with `key = value` set in `[section]` (`""` for the top level): the existing line is
+/// replaced, or the key is added under the header.
+fn set(text: &str, section: &str, key: &str, value: &str) -> String {
+    let mut out = Vec::new();
+    let mut current = String::new();
+    let mut done = false;
+    let header = format!("[{section}]");
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            if !done && current == section && !section.is_empty() {
+                out.push(format!("{key} = {value}"));
+                done = true;
+            }
+            current = t.trim_matches(|c| c == '[' || c == ']').to_string();
+            if section.is_empty() && !done {
+                out.push(format!("{key} = {value}"));
+                done = true;
+            }
+        }
+        let is_key = t
+            .split('=')
+            .next()
+            .is_some_and(|k| k.trim() == key && t.contains('='));
+        if !done && current == section && is_key && !t.starts_with('[') {
+            out.push(format!("{key} = {value}"));
+            done = true;
+            continue;
+        }
+        out.push(line.to_string());
+        let _ = &header;
+    }
+    if !done {
+        out.push(format!("[{section}]\n{key} = {value}"));
+    }
+    out.join("\n") + "\n"
+}
+
+fn write_case(dir: &Path, text: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("case.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Runs `sphwave run CASE --out OUT` on a bad case: exit code 2, every `needles` in stderr,
+/// nothing under OUT.
+fn assert_rejected(name: &str, text: &str, needles: &[&str]) {
+    let dir = tmp(name);
+    let case = write_case(&dir, text);
+    let out = dir.join("out");
+    let o = sphwave(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{name}: exit code; stderr:\n{err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{name}: stderr should name `{n}`:\n{err}");
+    }
+    assert!(
+        !out.exists(),
+        "{name}: --out must not be created on a case error"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn default_run_writes_files_and_a_json_summary() {
+    let out = tmp("default-run");
+    let o = sphwave(&[
+        "run",
+        "--out",
+        out.to_str().unwrap(),
+        "--end-time",
+        "0.4",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
+    let particles = v["particles"].as_u64().unwrap();
+    assert!(particles > 1000, "{v}");
+    assert!(v["steps"].as_u64().unwrap() > 10);
+    assert!(v["wall_s"].as_f64().unwrap() > 0.0);
+    assert!(v["particle_steps_per_s"].as_f64().unwrap() > 0.0);
+    assert!((v["simulated_time"].as_f64().unwrap() - 0.4).abs() < 1e-9);
+    // 0.4 s is shorter than the 3 analysed periods: no per-gauge result, a note instead.
+    assert!(v["analysis_note"].is_string());
+    let files: Vec<PathBuf> = v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| PathBuf::from(f.as_str().unwrap()))
+        .collect();
+    for want in [
+        "gauges.csv",
+        "vtk/default_0000.vtk",
+        "plots/elevation.png",
+        "plots/spectrum.png",
+    ] {
+        let p = out.join(want);
+        assert!(files.contains(&p), "{want} listed in {files:?}");
+        assert!(std::fs::metadata(&p).unwrap().len() > 0, "{want} written");
+    }
+    for f in &files {
+        assert!(f.exists(), "{} exists", f.display());
+    }
+    // The gauge CSV: header plus one row per 0.02 s sample from t = 0 to 0.4 s.
+    let csv = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap().split(',').count(), 6);
+    assert_eq!(lines.count(), 21);
+    let png = std::fs::read(out.join("plots/elevation.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn vtk_snapshot_reads_back_with_vtkio() {
+    let out = tmp("vtk");
+    let o = sphwave(&[
+        "run",
+        "--out",
+        out.to_str().unwrap(),
+        "--end-time",
+        "0.04",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let n = v["particles"].as_u64().unwrap() as usize;
+    let vtk = vtkio::Vtk::import(out.join("vtk/default_0000.vtk")).expect("vtkio parses the file");
+    let vtkio::model::DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("POLYDATA expected");
+    };
+    let vtkio::model::Piece::Inline(piece) = &pieces[0] else {
+        panic!("inline piece expected");
+    };
+    assert_eq!(piece.num_points(), n);
+    assert_eq!(piece.num_verts(), n);
+    let names: Vec<String> = piece
+        .data
+        .point
+        .iter()
+        .filter_map(|a| match a {
+            vtkio::model::Attribute::DataArray(d) => {
+                assert_eq!(d.data.len() % n, 0, "{} has a value per point", d.name);
+                Some(d.name.clone())
+            }
+            _ => None,
+        })
+        .collect();
+    for want in ["Velocity", "Density", "Pressure", "Kind"] {
+        assert!(names.iter().any(|x| x == want), "{want} in {names:?}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn every_case_in_cases_validates_and_the_default_case_round_trips() {
+    let mut cases: Vec<String> = std::fs::read_dir(Path::new(ROOT).join("cases"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| p.display().to_string())
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 9, "{cases:?}");
+    let mut args = vec!["validate", "--json"];
+    args.extend(cases.iter().map(|s| s.as_str()));
+    let o = sphwave(&args);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["valid"].as_array().unwrap().len(), cases.len());
+
+    let printed = sphwave(&["case", "--print"]);
+    assert_eq!(printed.status.code(), Some(0));
+    let dir = tmp("printed");
+    let p = write_case(&dir, &String::from_utf8(printed.stdout).unwrap());
+    let o = sphwave(&["validate", p.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "printed default case validates: {}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn malformed_file_and_unknown_key_exit_2_naming_the_problem() {
+    assert_rejected(
+        "malformed",
+        &default_case().replace("[numerics]", "[numerics"),
+        &["case file", "line"],
+    );
+    assert_rejected(
+        "unknown-key",
+        &set(&default_case(), "numerics", "coefhh", "1.3"),
+        &["coefhh"],
+    );
+    assert_rejected(
+        "unknown-section",
+        &format!("{}\n[solver]\ncfl = 0.2\n", default_case()),
+        &["solver"],
+    );
+    assert_rejected(
+        "wrong-type",
+        &set(&default_case(), "numerics", "dp", "\"fine\""),
+        &["dp"],
+    );
+}
+
+#[test]
+fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
+    let base = default_case();
+    let cases: &[(&str, &str, &str, &[&str])] = &[
+        (
+            "numerics",
+            "coefh",
+            "-1",
+            &["numerics.coefh = -1: must be in (0.5, 3.0]"],
+        ),
+        (
+            "numerics",
+            "coefsound",
+            "1",
+            &["numerics.coefsound = 1: must be in [5, 100]"],
+        ),
+        (
+            "numerics",
+            "cfl",
+            "2",
+            &["numerics.cfl = 2: must be in (0, 1]"],
+        ),
+        ("numerics", "dp", "-0.01", &["numerics.dp = -0.01"]),
+        ("numerics", "dp", "0.2", &["numerics.dp = 0.2", "depth / 4"]),
+        (
+            "numerics",
+            "alpha",
+            "20",
+            &["numerics.alpha = 20: must be in [0, 10]"],
+        ),
+        (
+            "numerics",
+            "delta",
+            "2",
+            &["numerics.delta = 2: must be in [0, 1]"],
+        ),
+        (
+            "numerics",
+            "kernel",
+            "\"gauss\"",
+            &["numerics.kernel = \"gauss\"", "wendland_c2"],
+        ),
+        ("numerics", "viscosity", "\"sps\"", &["numerics.viscosity"]),
+        ("numerics", "diffusion", "\"x\"", &["numerics.diffusion"]),
+        (
+            "numerics",
+            "integrator",
+            "\"euler\"",
+            &["numerics.integrator"],
+        ),
+        ("numerics", "boundary", "\"ghost\"", &["numerics.boundary"]),
+        ("numerics", "shifting", "true", &["numerics.shifting"]),
+        ("tank", "depth", "-0.3", &["tank.depth = -0.3"]),
+        ("tank", "paddle", "\"wedge\"", &["tank.paddle"]),
+        (
+            "tank.absorber",
+            "beta",
+            "-10",
+            &["tank.absorber.beta = -10"],
+        ),
+        (
+            "tank.absorber",
+            "end_over_lambda",
+            "1.5",
+            &["tank.absorber.end_over_lambda = 1.5"],
+        ),
+        (
+            "tank.absorber",
+            "kind",
+            "\"sponge\"",
+            &["tank.absorber.kind"],
+        ),
+        ("wave", "height", "0", &["wave.height = 0"]),
+        ("wave", "period", "-0.8", &["wave.period = -0.8"]),
+        ("wave", "order", "\"third\"", &["wave.order"]),
+        ("wave", "ramp_periods", "-1", &["wave.ramp_periods = -1"]),
+        ("wave", "kind", "\"tsunami\"", &["wave.kind"]),
+        ("wave", "fp", "0.75", &["wave.fp: not used"]),
+        (
+            "gauges",
+            "x_over_lambda",
+            "[0.5, -1.0]",
+            &["gauges.x_over_lambda[1] = -1"],
+        ),
+        (
+            "gauges",
+            "x_over_lambda",
+            "[0.5, 3.5]",
+            &["gauges.x_over_lambda[1] = 3.5", "end wall"],
+        ),
+        ("gauges", "interval", "0", &["gauges.interval = 0"]),
+        (
+            "gauges",
+            "threshold",
+            "1.5",
+            &["gauges.threshold = 1.5: must be in (0, 1)"],
+        ),
+        (
+            "output",
+            "vtk_interval",
+            "-1",
+            &["output.vtk_interval = -1"],
+        ),
+        ("", "dimension", "4", &["dimension = 4: must be 2 or 3"]),
+        ("", "end_time", "-2", &["end_time = -2"]),
+    ];
+    for (i, (section, key, value, needles)) in cases.iter().enumerate() {
+        assert_rejected(
+            &format!("range-{i}"),
+            &set(&base, section, key, value),
+            needles,
+        );
+    }
+    // Every problem is reported, not only the first.
+    let two = set(
+        &set(&base, "numerics", "coefh", "-1"),
+        "numerics",
+        "cfl",
+        "2",
+    );
+    assert_rejected(
+        "two",
+        &two,
+        &["numerics.coefh = -1", "numerics.cfl = 2", "2 problems"],
+    );
+}
+
+#[test]
+fn usage_errors_exit_2_and_write_nothing() {
+    let out = tmp("usage");
+    let o = sphwave(&["run", "--out", out.to_str().unwrap(), "--end-time", "-1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--end-time = -1"));
+    let o = sphwave(&["frobnicate"]);
+    assert_eq!(o.status.code(), Some(2));
+    let case = Path::new(ROOT).join("cases/default.toml");
+    let o = sphwave(&[
+        "study",
+        case.to_str().unwrap(),
+        "--vary",
+        "colour=1,2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--vary colour"), "{}", stderr(&o));
+    let o = sphwave(&[
+        "study",
+        case.to_str().unwrap(),
+        "--vary",
+        "coefh=1.2,-1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("numerics.coefh = -1"), "{}", stderr(&o));
+    let o = sphwave(&[
+        "run",
+        "/nonexistent/case.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+}
+
+#[test]
+fn calibrate_on_the_surrogate_flume_converges_and_writes_its_history() {
+    let dir = tmp("calibrate");
+    let text = std::fs::read_to_string(Path::new(ROOT).join("cases/focused_calibration.toml"))
+        .unwrap()
+        .replace("flume = \"sph\"", "flume = \"surrogate\"");
+    let case = write_case(&dir, &text);
+    let out = dir.join("out");
+    let o = sphwave(&[
+        "calibrate",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["converged"], true, "{v}");
+    assert!(v["iterations"].as_u64().unwrap() >= 2);
+    for f in [
+        "calibration/errors.csv",
+        "calibration/paddle.txt",
+        "plots/convergence.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
