@@ -19,7 +19,7 @@ use sphwave::tank::WaveTank;
 /// The set-up handed to a [`Runner`] in its dimension.
 pub enum Setup<const D: usize> {
     /// A wave tank.
-    Tank(WaveTank<D>),
+    Tank(Box<WaveTank<D>>),
     /// A dam break: box, column (m), spacing (m), gauge positions (m).
     DamBreak {
         /// Box size.
@@ -137,8 +137,8 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
         }};
     }
     match &plan.geometry {
-        Geometry::Tank2(t) => two_d!(Setup::Tank(t.clone())),
-        Geometry::Tank3(t) => three_d!(Setup::Tank(t.clone())),
+        Geometry::Tank2(t) => two_d!(Setup::Tank(Box::new(t.clone()))),
+        Geometry::Tank3(t) => three_d!(Setup::Tank(Box::new(t.clone()))),
         Geometry::DamBreak {
             tank,
             column,

@@ -136,7 +136,8 @@ pub fn run_plots(
         root.fill(&WHITE).map_err(pe("along_tank"))?;
         let (top, bottom) = root.split_vertically(300);
         let xs = range(rep.iter().map(|r| r.x_over_lambda));
-        let series: [(&str, &str, Vec<(f64, f64)>, (f64, f64)); 2] = [
+        type Panel<'a> = (&'a str, &'a str, Vec<(f64, f64)>, (f64, f64));
+        let series: [Panel; 2] = [
             (
                 "first-harmonic amplitude / Airy target",
                 "amp ratio (-)",

@@ -407,7 +407,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         );
     }
     let vtk_interval = match case.output.vtk_interval {
-        Some(v) if v == 0.0 => None,
+        Some(0.0) => None,
         Some(v) => {
             p.range("output.vtk_interval", v, v > 0.0, "finite and >= 0");
             Some(v)
@@ -733,7 +733,7 @@ fn tank_for<const D: usize>(
             let spec = spectrum_of(w, p);
             let band = band_of(w, p);
             let (spec, band) = (spec?, band?);
-            if !(depth > 0.0) {
+            if depth.is_nan() || depth <= 0.0 {
                 return None;
             }
             let sea = if kind == "spectrum" {
