@@ -25,11 +25,13 @@
 
 mod analysis;
 mod config;
+mod flume;
 mod geometry;
 mod scene;
 
 pub use analysis::{
     HarmonicReport, Harmonics, Reflection, harmonic, reflection_least_squares, regular_report,
 };
-pub use config::{Absorber, Drive, Sides, WaveTank};
+pub use config::{Absorber, DEFAULT_GAUGES, Drive, Sides, WaveTank};
+pub use flume::SphFlume;
 pub use scene::TankScene;
