@@ -2,18 +2,25 @@
 //! ([`sphwave::calibration`]), with the history CSVs, the final paddle signal and the
 //! convergence plot.
 //!
-//! Flumes: `calibration.flume = "surrogate"` uses the library's linear
-//! [`SurrogateFlume`] (known gain and phase lag; seconds, for trying a target). The SPH
-//! flume (`"sph"`, the default) needs `sphwave::tank::SphFlume`, which this build does not
-//! have yet: such a case is rejected with exit code 2 before anything is written.
+//! Flumes: `calibration.flume = "sph"` (the default) runs the case's SPH tank
+//! ([`SphFlume`], one full simulation per iteration, with the case's kernel, viscosity,
+//! diffusion, integrator and wall condition; the solver's default CFL, no shifting);
+//! `"surrogate"` uses the library's linear [`SurrogateFlume`] (known gain and phase lag;
+//! seconds, for trying a target and its options).
 
+use crate::dispatch::{Runner, Setup};
 use crate::error::CliError;
 use crate::run::{OutDir, RunOpts};
-use crate::validate::{CalTarget, Geometry, Plan, rename};
+use crate::validate::{CalPlan, CalTarget, Geometry, Plan, rename};
+use sphwave::calibration::Flume;
 use sphwave::calibration::{
     CalibrationError, History, IrregularConfig, RegularConfig, RegularTarget, SurrogateFlume,
     calibrate_irregular, calibrate_regular,
 };
+use sphwave::integrator::Integrator;
+use sphwave::kernel::Kernel;
+use sphwave::physics::{DensityDiffusion, Viscosity};
+use sphwave::tank::SphFlume;
 use sphwave::wave::{G, MotionSeries, PaddleConfig};
 use std::io::Write;
 use std::path::Path;
@@ -50,67 +57,31 @@ pub fn calibrate(plan: &Plan, out: &Path, json: bool, opts: &RunOpts) -> Result<
             "calibration: missing (`sphwave calibrate` needs a [calibration] section)",
         ));
     };
-    let Some((gain, lag)) = cal.surrogate else {
-        return Err(CliError::case(
-            "calibration.flume = \"sph\": the SPH flume (sphwave::tank::SphFlume) is not in this \
-             build yet; use calibration.flume = \"surrogate\" to try the target on the linear \
-             surrogate flume",
-        ));
-    };
-    check_build(plan)?;
-    let paddle = paddle_of(plan, cal.control_x)?;
-    let mut flume = SurrogateFlume::new(paddle)
-        .with_gain(gain)
-        .and_then(|f| f.with_phase_lag(lag))
-        .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?;
-    let cfg_err = |e: CalibrationError| -> CliError {
-        match e {
-            CalibrationError::Config(c) => CliError::case(format!("calibration: {}", rename(c))),
-            other => CliError::Simulation(other.to_string()),
+    if cal.surrogate.is_none() {
+        if plan.shifting.is_some() {
+            return Err(CliError::case(
+                "numerics.shifting: the SPH calibration flume runs without shifting; set it to false",
+            ));
         }
+        if (plan.cfl - 0.2).abs() > 1e-12 {
+            return Err(CliError::case(format!(
+                "numerics.cfl = {}: the SPH calibration flume runs at the default 0.2",
+                plan.cfl
+            )));
+        }
+    }
+    check_build(plan)?;
+    let (result, paddle_signal, history) = match cal.surrogate {
+        Some((gain, lag)) => {
+            let paddle = paddle_of(plan, cal.control_x)?;
+            let mut flume = SurrogateFlume::new(paddle)
+                .with_gain(gain)
+                .and_then(|f| f.with_phase_lag(lag))
+                .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?;
+            drive(&mut flume, plan, cal)?
+        }
+        None => crate::dispatch::dispatch(plan, SphCalibration { opts })?,
     };
-    let (result, paddle_signal, history): (Result<(), CliError>, Option<MotionSeries>, History) =
-        match &cal.target {
-            CalTarget::Regular { height, period } => {
-                let target = RegularTarget::new(*height, *period, 0.0)
-                    .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?;
-                let mut cfg = RegularConfig::new(plan.end_time, plan.gauge_interval);
-                cfg.max_iterations = cal.max_iterations;
-                cfg.tolerance = cal.tolerance;
-                cfg.phase_tolerance = cal.phase_tolerance;
-                cfg.correct_phase = cal.correct_phase;
-                match calibrate_regular(&mut flume, &target, &cfg) {
-                    Ok(r) => (Ok(()), Some(r.paddle().clone()), r.history),
-                    Err(e) => match e.history().cloned() {
-                        Some(h) => (Err(cfg_err(e)), None, h),
-                        None => return Err(cfg_err(e)),
-                    },
-                }
-            }
-            CalTarget::Focused(_) | CalTarget::Record(_) => {
-                let record = match &cal.target {
-                    CalTarget::Focused(g) => g
-                        .record(&paddle)
-                        .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?,
-                    CalTarget::Record(r) => r.clone(),
-                    CalTarget::Regular { .. } => unreachable!("matched above"),
-                };
-                let Some(band) = cal.band else {
-                    return Err(CliError::case("calibration: no band (set wave.fp)"));
-                };
-                let mut cfg = IrregularConfig::new(band);
-                cfg.max_iterations = cal.max_iterations;
-                cfg.amplitude_tolerance = cal.tolerance;
-                cfg.phase_tolerance = cal.phase_tolerance;
-                match calibrate_irregular(&mut flume, &record, &cfg) {
-                    Ok(r) => (Ok(()), Some(r.paddle().clone()), r.history),
-                    Err(e) => match e.history().cloned() {
-                        Some(h) => (Err(cfg_err(e)), None, h),
-                        None => return Err(cfg_err(e)),
-                    },
-                }
-            }
-        };
     let mut dir = OutDir::new(out);
     let mut w = dir.create("calibration/errors.csv")?;
     history.write_errors_csv(&mut w)?;
@@ -137,7 +108,7 @@ pub fn calibrate(plan: &Plan, out: &Path, json: bool, opts: &RunOpts) -> Result<
     let last = history.last();
     let summary = serde_json::json!({
         "case": plan.name,
-        "flume": "surrogate",
+        "flume": if cal.surrogate.is_some() { "surrogate" } else { "sph" },
         "iterations": history.len(),
         "converged": last.is_some_and(|l| l.converged),
         "amplitude_error": last.map(|l| l.amplitude_error),
@@ -146,16 +117,112 @@ pub fn calibrate(plan: &Plan, out: &Path, json: bool, opts: &RunOpts) -> Result<
         "phase_errors": history.phase_errors(),
         "files": dir.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
     });
+    let result = result.map_err(|e| match e {
+        CliError::Simulation(m) if json => CliError::Reported(m),
+        other => other,
+    });
     if json {
+        let mut summary = summary;
+        summary["exit_code"] = serde_json::json!(if result.is_ok() { 0 } else { 1 });
         println!("{summary}");
     } else if opts.verbose {
         eprintln!(
-            "{}: calibration on the surrogate flume, {} iteration(s), amplitude errors {:?}; outputs in {}",
+            "{}: calibration on the {} flume, {} iteration(s), amplitude errors {:?}; outputs in {}",
             plan.name,
+            if cal.surrogate.is_some() {
+                "surrogate"
+            } else {
+                "SPH"
+            },
             history.len(),
             history.amplitude_errors(),
             out.display()
         );
     }
     result
+}
+
+type Outcome = (Result<(), CliError>, Option<MotionSeries>, History);
+
+/// Runs the calibration driver of the target on `flume`.
+fn drive<Fl: Flume>(flume: &mut Fl, plan: &Plan, cal: &CalPlan) -> Result<Outcome, CliError> {
+    let paddle = *flume.paddle();
+    let cfg_err = |e: CalibrationError| -> CliError {
+        match e {
+            CalibrationError::Config(c) => CliError::case(format!("calibration: {}", rename(c))),
+            other => CliError::Simulation(other.to_string()),
+        }
+    };
+    Ok(match &cal.target {
+        CalTarget::Regular { height, period } => {
+            let target = RegularTarget::new(*height, *period, 0.0)
+                .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?;
+            let mut cfg = RegularConfig::new(plan.end_time, plan.gauge_interval);
+            cfg.max_iterations = cal.max_iterations;
+            cfg.tolerance = cal.tolerance;
+            cfg.phase_tolerance = cal.phase_tolerance;
+            cfg.correct_phase = cal.correct_phase;
+            match calibrate_regular(flume, &target, &cfg) {
+                Ok(r) => (Ok(()), Some(r.paddle().clone()), r.history),
+                Err(e) => match e.history().cloned() {
+                    Some(h) => (Err(cfg_err(e)), None, h),
+                    None => return Err(cfg_err(e)),
+                },
+            }
+        }
+        CalTarget::Focused(_) | CalTarget::Record(_) => {
+            let record = match &cal.target {
+                CalTarget::Focused(g) => g
+                    .record(&paddle)
+                    .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?,
+                CalTarget::Record(r) => r.clone(),
+                CalTarget::Regular { .. } => unreachable!("matched above"),
+            };
+            let Some(band) = cal.band else {
+                return Err(CliError::case("calibration: no band (set wave.fp)"));
+            };
+            let mut cfg = IrregularConfig::new(band);
+            cfg.max_iterations = cal.max_iterations;
+            cfg.amplitude_tolerance = cal.tolerance;
+            cfg.phase_tolerance = cal.phase_tolerance;
+            match calibrate_irregular(flume, &record, &cfg) {
+                Ok(r) => (Ok(()), Some(r.paddle().clone()), r.history),
+                Err(e) => match e.history().cloned() {
+                    Some(h) => (Err(cfg_err(e)), None, h),
+                    None => return Err(cfg_err(e)),
+                },
+            }
+        }
+    })
+}
+
+/// The SPH flume with the case's types.
+struct SphCalibration<'a> {
+    opts: &'a RunOpts,
+}
+
+impl Runner for SphCalibration<'_> {
+    type Out = Result<Outcome, CliError>;
+
+    fn run<const D: usize, K, V, I, F>(self, plan: &Plan, setup: Setup<D>, v: V, f: F) -> Self::Out
+    where
+        K: Kernel,
+        V: Viscosity + Default,
+        I: Integrator + Default,
+        F: DensityDiffusion + Default,
+    {
+        let (Setup::Tank(tank), Some(cal)) = (setup, &plan.calibration) else {
+            return Err(CliError::case("calibration: needs a wave tank"));
+        };
+        let mut flume = SphFlume::<D, K, V, I, F>::new(*tank, cal.control_x, v, f)
+            .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?
+            .boundary(plan.boundary);
+        if self.opts.verbose {
+            eprintln!(
+                "{}: calibrating on the SPH tank, at most {} runs of {} s each",
+                plan.name, cal.max_iterations, plan.end_time
+            );
+        }
+        drive(&mut flume, plan, cal)
+    }
 }

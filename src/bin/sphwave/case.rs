@@ -188,8 +188,10 @@ pub struct NumericsSection {
     pub coefsound: f64,
     /// CFL number.
     pub cfl: f64,
-    /// Particle shifting (not available in this build: must be false).
+    /// Particle shifting (Lind et al. 2012, DualSPHysics defaults; default false).
     pub shifting: bool,
+    /// Shifting coefficient `A` (default 2).
+    pub shifting_coefficient: Option<f64>,
     /// `mdbc_noslip` (default), `mdbc`, `mdbc_freeslip` or `dbc`.
     pub boundary: String,
 }
@@ -210,6 +212,7 @@ impl Default for NumericsSection {
             coefsound: 20.0,
             cfl: 0.2,
             shifting: false,
+            shifting_coefficient: None,
             boundary: "mdbc_noslip".into(),
         }
     }

@@ -179,13 +179,15 @@ impl Runner for Simulate<'_> {
                     (b, gs, 0.0, None)
                 }
             };
-        let mut solver: Solver<D, K, V, I, F, f64> = builder
+        let mut builder = builder
             .viscosity(v)
             .diffusion(f)
             .cfl(plan.cfl)
-            .boundary(plan.boundary)
-            .build()
-            .map_err(config_err)?;
+            .boundary(plan.boundary);
+        if let Some(s) = plan.shifting {
+            builder = builder.shifting(s);
+        }
+        let mut solver: Solver<D, K, V, I, F, f64> = builder.build().map_err(config_err)?;
         // Everything is valid: from here on files are written.
         let mut rec =
             GaugeRecorder::<f64, D>::new(plan.gauge_interval, level).map_err(config_err)?;

@@ -7,7 +7,7 @@ use crate::case::{Case, WaveSection};
 use sphwave::ConfigError;
 use sphwave::calibration::{FocusedGroup, Record};
 use sphwave::kernel::{CubicSpline, WendlandC2};
-use sphwave::solver::{BoundaryMethod, Slip};
+use sphwave::solver::{BoundaryMethod, Shifting, Slip};
 use sphwave::tank::{Absorber, Drive, Sides, WaveTank};
 use sphwave::wave::synthesis::{Band, focused_group, random_sea};
 use sphwave::wave::{
@@ -155,6 +155,8 @@ pub struct Plan {
     pub coefh: f64,
     /// coefsound.
     pub coefsound: f64,
+    /// Particle shifting, if on.
+    pub shifting: Option<Shifting>,
     /// Calibration, if the case has one.
     pub calibration: Option<CalPlan>,
 }
@@ -203,6 +205,7 @@ pub fn toml_path(field: &str) -> String {
         ("crest", "wave.crest"),
         ("t_focus", "wave.t_focus"),
         ("g", "gravity"),
+        ("shifting.coefficient", "numerics.shifting_coefficient"),
     ];
     if let Some(rest) = field.strip_prefix("gauges[") {
         return format!("gauges.x_over_lambda[{rest}");
@@ -378,12 +381,11 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         n.cfl > 0.0 && n.cfl <= 1.0,
         "in (0, 1]",
     );
-    if n.shifting {
-        p.push(
-            "numerics.shifting = true: particle shifting is not available in this build of \
-             sphwave (the solver has no shifting option yet); set it to false",
-        );
-    }
+    p.unused(
+        "numerics.shifting_coefficient",
+        n.shifting_coefficient.is_some() && !n.shifting,
+        "without numerics.shifting = true",
+    );
     if let (Some(k), Some(d), Some(i)) = (kernel, diff, integ) {
         check_combination(&mut p, dim, (k, d, i));
     }
@@ -504,6 +506,20 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         }
     };
     let (height, period, depth, dp, regular) = info;
+    let shifting = if n.shifting && dp > 0.0 {
+        match Shifting::new(dp).and_then(|s| match n.shifting_coefficient {
+            Some(c) => s.with_coefficient(c),
+            None => Ok(s),
+        }) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                p.config(e);
+                None
+            }
+        }
+    } else {
+        None
+    };
     let interval = g
         .interval
         .unwrap_or(if regular { period / 40.0 } else { 0.01 });
@@ -564,6 +580,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         dp,
         coefh: n.coefh,
         coefsound: n.coefsound,
+        shifting,
         calibration,
     })
 }
