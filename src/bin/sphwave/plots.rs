@@ -122,6 +122,7 @@ pub fn run_plots(
             }
             chart
                 .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
                 .label_font(("sans-serif", 11))
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
@@ -314,6 +315,7 @@ pub fn speed_error(out: &mut OutDir, pts: &[(String, f64, f64)]) -> Result<(), C
     chart
         .configure_mesh()
         .x_desc("particle-steps per second")
+        .x_label_formatter(&|x| format!("{x:.3e}"))
         .y_desc("|amp ratio - 1| at 1.5 lambda")
         .draw()
         .map_err(pe("speed_error"))?;
