@@ -192,7 +192,8 @@ pub struct NumericsSection {
     pub shifting: bool,
     /// Shifting coefficient `A` (default 2).
     pub shifting_coefficient: Option<f64>,
-    /// `mdbc_noslip` (default), `mdbc`, `mdbc_freeslip` or `dbc`.
+    /// `mdbc` (default: mDBC with the wall velocity, as `TankScene::solver_builder`),
+    /// `mdbc_noslip` (the seed's Table 4.2), `mdbc_freeslip` or `dbc`.
     pub boundary: String,
 }
 
@@ -213,7 +214,7 @@ impl Default for NumericsSection {
             cfl: 0.2,
             shifting: false,
             shifting_coefficient: None,
-            boundary: "mdbc_noslip".into(),
+            boundary: "mdbc".into(),
         }
     }
 }
