@@ -168,7 +168,7 @@ fn run(c: &Case) -> Result<String, Box<dyn std::error::Error>> {
     let st = s.stats();
     let (g15, g3) = (&rep[2], &rep[4]);
     Ok(format!(
-        "{},{},{},{},{},{},{},{},{},{:.1},{:.4e},{:.4},{:.4},{:.4},{:.4}",
+        "{},{},{},{:.4},{},{},{},{},{},{:.1},{:.4e},{:.4},{:.4},{:.4},{:.4}",
         c.name,
         c.period,
         c.height,

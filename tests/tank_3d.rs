@@ -1,8 +1,11 @@
 //! 3D smoke test of the wave tank: the same builder and solver code as in 2D, as a narrow
 //! flume periodic across (11 particles, three kernel supports, the neighbour grid's minimum),
-//! coarse (T = 0.6 s in 0.16 m, H = 4 cm, dp = 0.02 m, coefh 1.0, coefsound 10), piston,
-//! damping from 2 to 3 wavelengths: the first harmonic at 1.5 wavelengths is within 15 % of
-//! the Biesel/Airy target.
+//! coarse (T = 0.6 s in 0.16 m, H = 4 cm, dp = 0.02 m: H/dp = 2, 26 particles per
+//! wavelength; coefh 1.0, coefsound 10), piston, damping from 1.75 to 2.5 wavelengths, 8
+//! periods, in f32 (3D costs about 50 times a 2D tank of the same length: eleven particles
+//! across, 4.5 times the neighbours): the first harmonic at 1.5 wavelengths is within 15 % of
+//! the Biesel/Airy target. Measured at dp = 0.025 m (21 particles per wavelength, 6 across the
+//! depth) it was 0.76: too coarse for the 15 % bound.
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
@@ -20,27 +23,29 @@ fn narrow_3d_flume_first_harmonic_within_15_percent() {
         .unwrap()
         .dp(0.02)
         .unwrap()
+        .back(0.1)
+        .unwrap()
         .coefh(1.0)
         .unwrap()
         .coefsound(10.0)
         .unwrap()
         .width(0.22, Sides::Periodic)
         .unwrap()
-        .damping(2.0, 3.0, 10.0)
+        .damping(1.75, 2.5, 10.0)
         .unwrap()
         .gauges(&[1.0, 1.5])
         .unwrap()
         .duration(periods * period + 1.0)
         .unwrap();
-    let mut scene = tank.build::<f64>().unwrap();
-    let mut s: Solver<3, WendlandC2, Laminar, Symplectic, Fourtakas> = scene
+    let mut scene = tank.build::<f32>().unwrap();
+    let mut s: Solver<3, WendlandC2, Laminar, Symplectic, Fourtakas, f32> = scene
         .solver_builder()
         .unwrap()
         .viscosity(Laminar::new(1e-6).unwrap())
         .diffusion(Fourtakas::new(0.1).unwrap())
         .build()
         .unwrap();
-    let mut rec = GaugeRecorder::<f64, 3>::new(period / 40.0, scene.depth).unwrap();
+    let mut rec = GaugeRecorder::<f32, 3>::new(period / 40.0, scene.depth).unwrap();
     for (i, g) in scene.gauges.iter().enumerate() {
         rec.add_surface(format!("g{i}"), g.clone());
     }

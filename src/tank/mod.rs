@@ -20,7 +20,7 @@
 //!     .damping(2.0, 3.0, 10.0).unwrap();
 //! let scene = tank.build::<f64>().unwrap();
 //! assert!(scene.particles.fluid_count() > 1000);
-//! assert!((scene.wave.wavelength() - 0.95).abs() < 0.01);
+//! assert!((scene.wave.wavelength() - 0.961).abs() < 0.005);
 //! ```
 
 mod analysis;
