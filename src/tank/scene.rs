@@ -260,7 +260,10 @@ impl<T: Real, const D: usize> TankScene<T, D> {
 
     /// Particle shifting at this tank's spacing with the DualSPHysics defaults (the seed's
     /// Table 4.2 runs "shifting full"): pass it to `SolverBuilder::shifting`. Off unless asked
-    /// for: it costs about a fifth of a step.
+    /// for: it costs about a fifth of a step, and in the scaled study (docs/speed_vs_error.md)
+    /// it lowered the wave height at 1.5 wavelengths from 0.91 to 0.76 of the target (the
+    /// free-surface treatment zeroes the shift at the surface but not its normal part just
+    /// below it).
     ///
     /// # Errors
     /// [`ConfigError`] from [`crate::solver::Shifting::new`].
