@@ -186,3 +186,53 @@ fn rotation_about_a_hinge() {
     let x = Motion::<2>::position(&m, &Vector::<f64, 2>::new(-0.01, 0.2), 0.0);
     assert!((x - Vector::<f64, 2>::new(-0.01, 0.2)).norm() < 1e-15);
 }
+
+/// The wall accelerations the no-slip mDBC's pressure cloning reads: the default central
+/// difference of a translation's velocity, a rotation's (centripetal and tangential) and the
+/// second divided difference of a sampled series, against their analytic values.
+#[test]
+fn motion_accelerations_match_the_analytic_ones() {
+    use sphwave::solver::{Motion, Rotation, SeriesTranslation};
+    use sphwave::wave::MotionSeries;
+    let w = 2.0 * std::f64::consts::PI / 0.8;
+    let a0 = 0.03;
+    let piston = Translation::new(
+        move |t: f64| Vector::<f64, 2>::new(a0 * (w * t).sin(), 0.0),
+        move |t: f64| Vector::<f64, 2>::new(a0 * w * (w * t).cos(), 0.0),
+    );
+    let x = Vector::<f64, 2>::new(0.0, 0.1);
+    let mut worst = 0.0f64;
+    for i in 0..50 {
+        let t = 0.037 * i as f64;
+        let exact = -a0 * w * w * (w * t).sin();
+        worst = worst.max((Motion::<2>::acceleration(&piston, &x, t)[0] - exact).abs());
+    }
+    // Central difference over e = 1e-4 s: truncation error (w e)^2/6 of a w^2 = 1.85 m/s^2,
+    // 1.90e-7 m/s^2; measured 1.90e-7 (round-off is 1e-12). Bound: that plus 10 %.
+    println!("translation: max acceleration error {worst:.2e} m/s^2");
+    assert!(worst < 2.1e-7, "{worst}");
+
+    // Rotation at rate w0 constant: centripetal -w0^2 (x - hinge), here at radius 0.2 m.
+    let w0 = 0.5;
+    let flap = Rotation::new(0.0, 0.0, move |t: f64| w0 * t, move |_t: f64| w0);
+    let r = Vector::<f64, 2>::new(0.2, 0.0);
+    let acc = Motion::<2>::acceleration(&flap, &r, 0.0);
+    let err = (acc - Vector::<f64, 2>::new(-w0 * w0 * 0.2, 0.0)).amax();
+    // Truncation error (w0 e)^2/6 of 0.05 m/s^2, 2e-11 m/s^2, below the round-off of the
+    // difference quotient (5e-14); measured 2.08e-11. Bound 1e-10 (five times that).
+    println!("rotation: acceleration {acc:?}, error {err:.2e} m/s^2");
+    assert!(err < 1e-10, "{err}");
+
+    // x = t^2 sampled every 0.1 s: the second divided difference is exactly 2 m/s^2 at the
+    // inner samples, and zero at the end samples.
+    let ts: Vec<f64> = (0..=10).map(|i| 0.1 * i as f64).collect();
+    let xs: Vec<f64> = ts.iter().map(|t| t * t).collect();
+    let series = SeriesTranslation::new(MotionSeries::new(ts, xs).unwrap(), 0).unwrap();
+    for t in [0.15, 0.3, 0.55, 0.85] {
+        let a = series.acceleration_at(t);
+        assert!((a - 2.0).abs() < 1e-9, "t = {t}: {a}");
+    }
+    assert!((series.acceleration_at(0.05) - 1.0).abs() < 1e-9);
+    assert_eq!(series.acceleration_at(-1.0), 0.0);
+    assert_eq!(series.acceleration_at(2.0), 0.0);
+}

@@ -10,7 +10,8 @@ use crate::real::Real;
 pub struct Pair<T: Real> {
     /// `|r_ab|^2` (m^2).
     pub r2: T,
-    /// `v_ab . r_ab` (m^2/s).
+    /// `v_ab . r_ab` (m^2/s) of the velocities the viscous term sees (under the no-slip and
+    /// free-slip mDBC a wall neighbour shows it its extrapolated tangential velocity).
     pub vr: T,
     /// `(1/r) dW/dr`, so that `grad_a W_ab = fac * r_ab` (1/m^(d+2)).
     pub fac: T,

@@ -17,12 +17,15 @@
 //!   particle in tension would pull the fluid onto the wall near the free surface). Boundary
 //!   particles take no continuity equation under mDBC.
 //!
-//!   Velocity seen by the fluid ([`Slip`]): the wall's own velocity (DualSPHysics's default
-//!   mDBC, `SlipMode = 1`); no-slip `v_b = 2 v_w - v_g` with `v_g` the Shepard-interpolated
-//!   fluid velocity at the ghost node (DualSPHysics `SlipMode = 2`), so the velocity vanishes
-//!   relative to the wall at the interface; or free-slip, the mirror image
-//!   `v_b = v_g - 2 ((v_g - v_w) . n) n` (tangential velocity kept, normal velocity reversed
-//!   relative to the wall).
+//!   Velocity ([`Slip`]): continuity always sees the wall's own velocity `v_w`. With
+//!   [`Slip::WallVelocity`] (DualSPHysics's default mDBC, `SlipMode = 1`) so does the viscous
+//!   term. The no-slip and free-slip modes (DualSPHysics 5.4, `SlipMode = 2, 3`) hand the
+//!   viscous term the tangential part of `2 v_w - v_g` (no-slip, so that the velocity
+//!   vanishes relative to the wall at the interface) or of `v_g` (free-slip), `v_g` the
+//!   Shepard-interpolated fluid velocity at the ghost node, and add DualSPHysics's safeguards
+//!   and pressure cloning (see [`mdbc_correct`]). Handing `2 v_w - v_g` to continuity too makes
+//!   the fluid in a corner beside a moving wall see a spurious velocity jump, whose density
+//!   ratchet stops the run.
 
 // Index loops over the fixed dimension are the clearest form here.
 #![allow(clippy::needless_range_loop)]
@@ -31,6 +34,7 @@ use crate::dim::Vector;
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::{Axis, NeighbourList, Neighbours};
 use crate::particles::Particles;
+use crate::physics::Tait;
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -53,9 +57,9 @@ pub enum Slip {
     /// The wall's own velocity (zero for fixed walls): DualSPHysics's default mDBC.
     #[default]
     WallVelocity,
-    /// No-slip: `v_b = 2 v_w - v_g`.
+    /// No-slip: the viscous term sees `P_t (2 v_w - v_g)`, continuity the wall velocity.
     NoSlip,
-    /// Free-slip: `v_b = v_g - 2 ((v_g - v_w) . n) n`.
+    /// Free-slip: the viscous term sees `P_t v_g`, continuity the wall velocity.
     FreeSlip,
 }
 
@@ -69,6 +73,14 @@ impl BoundaryMethod {
 /// Below this `|det A|` the first-order mDBC correction falls back to the Shepard value
 /// (DualSPHysics `determlimit = 1e-3`).
 pub const MDBC_DETERMINANT_LIMIT: f64 = 1e-3;
+
+/// Below this kernel sum `sum_j V_j W_gj` at the ghost node the no-slip and free-slip mDBC use
+/// the Shepard density, clamped to `rho >= rho0` (DualSPHysics 5.4, `JSphCpu_mdbc.cpp`).
+pub const MDBC_KERNEL_SUM_LIMIT: f64 = 0.1;
+
+/// Above this scaled condition number `dp^2 ||A||_inf ||A^-1||_inf` the no-slip and free-slip
+/// mDBC use the Shepard density (DualSPHysics 5.4, `JSphCpu_mdbc.cpp`).
+pub const MDBC_CONDITION_LIMIT: f64 = 50.0;
 
 /// The ghost node of every particle: `x_b + n_b` (moved into the periodic box) for a boundary
 /// particle with a normal, the particle's own position otherwise.
@@ -139,79 +151,189 @@ fn solve_small(a: &mut [[f64; 4]; 4], rhs: &mut [f64; 4], n: usize) -> f64 {
     det
 }
 
-/// The mDBC pass: writes the new density of every boundary particle with a normal into
-/// `rho_out` (others: their current density) and the velocity the fluid sees into `vel_out`
-/// (fluid particles: their own). Gather-only over the fluid neighbours of each ghost node
-/// (`ghosts`, built on `ghost_pos`; candidates beyond the support are skipped), in a fixed
-/// order; f64 accumulation. The fluid's positions, velocities, densities and masses are read
-/// from the packed records `rec` of the pass.
-#[allow(clippy::too_many_arguments)]
+/// What the mDBC pass reads besides the particles and the records.
+pub(crate) struct MdbcEnv<'a, const D: usize> {
+    /// The equation of state (pressure cloning of the no-slip and free-slip modes).
+    pub eos: &'a Tait,
+    /// Gravity (m/s^2).
+    pub gravity: [f64; D],
+    /// Particle spacing (m), the length scale of the scaled condition number.
+    pub dp: f64,
+    /// The acceleration of the wall at boundary particle `b` (m/s^2; zero for fixed walls).
+    pub wall_acc: &'a (dyn Fn(usize) -> [f64; D] + Sync),
+}
+
+/// Outputs of the mDBC pass, one entry per particle.
+pub(crate) struct MdbcOut<'a, T: Real, const D: usize> {
+    /// The boundary particles' new densities (others: their current density).
+    pub rho: &'a mut [T],
+    /// The velocity the viscous term sees: under no-slip and free-slip the tangential
+    /// extrapolated velocity of each boundary particle with a normal, otherwise (and for
+    /// fluid particles) the particle's own.
+    pub visc_vel: &'a mut [Vector<T, D>],
+    /// False for a boundary particle switched off for this pass (no-slip and free-slip only:
+    /// its ghost node has no fluid neighbour); it then takes no part in the fluid's sums.
+    pub active: &'a mut [bool],
+}
+
+/// The mDBC pass, gather-only over the fluid neighbours of each ghost node (`ghosts`, built
+/// on `ghost_pos`; candidates beyond the support are skipped), in a fixed order; f64
+/// accumulation. The fluid's positions, velocities, densities and masses are read from the
+/// packed records `rec` of the pass.
+///
+/// [`Slip::WallVelocity`] is the classic mDBC (English et al. 2022, section 2.2;
+/// DualSPHysics `InteractionMdbcCorrectionT2`): `rho_b = rho_g + grad rho_g . (x_b - x_g)`
+/// from the first-order system, the Shepard value where `|det A| <`
+/// [`MDBC_DETERMINANT_LIMIT`], clamped to `rho >= rho0`, left as it is with no fluid
+/// neighbour.
+///
+/// [`Slip::NoSlip`] and [`Slip::FreeSlip`] follow DualSPHysics 5.4's mDBC for slip modes
+/// (`JSphCpu_mdbc.cpp`, `InteractionMdbc2CorrectionT2`):
+/// - a boundary particle whose ghost node is not submerged
+///   (`sum_j -V_j r_gj . grad W_gj <= 0`, no fluid neighbour) is switched off for the pass
+///   ([`MdbcOut::active`]);
+/// - where the kernel sum `sum_j V_j W_gj` is below [`MDBC_KERNEL_SUM_LIMIT`] the Shepard
+///   density, clamped to `rho >= rho0`; else the first-order ghost density `rho_g` (without its
+///   gradient term) where the system is invertible and well conditioned
+///   (`dp^2 ||A||_inf ||A^-1||_inf <=` [`MDBC_CONDITION_LIMIT`]), the Shepard value otherwise;
+/// - pressure cloning from the ghost node to the wall:
+///   `p_b = p(rho_g) + rho0 (g - a_w) . n^ (n^ . (x_b - x_g))`, `n^ = n_b / |n_b|`,
+///   `rho_b = rho(p_b)` through the equation of state;
+/// - the wall velocity `v_w` stays the boundary particle's velocity for continuity; the
+///   viscous term sees the tangential part of the extrapolated velocity,
+///   `v_t = P_t (2 v_w - v_g)` (no-slip) or `P_t v_g` (free-slip), `P_t = I - n^ n^T`, with
+///   `v_g` the Shepard-interpolated fluid velocity at the ghost node.
 pub(crate) fn mdbc_correct<T: Real, K: Kernel, const D: usize>(
     kernel: &KernelContext<T, K, D>,
     ghosts: &NeighbourList<T, D>,
     ghost_pos: &[Vector<T, D>],
     p: &Particles<T, D>,
     rec: &[T],
-    rho0: T,
     slip: Slip,
-    rho_out: &mut [T],
-    vel_out: &mut [Vector<T, D>],
+    env: &MdbcEnv<'_, D>,
+    out: MdbcOut<'_, T, D>,
 ) {
     let n1 = D + 1;
     let rc2 = kernel.support_radius_sq();
-    rho_out
+    let rho0 = env.eos.rho0();
+    out.rho
         .par_iter_mut()
-        .zip(vel_out.par_iter_mut())
+        .zip(out.visc_vel.par_iter_mut())
+        .zip(out.active.par_iter_mut())
         .with_min_len(256)
         .enumerate()
-        .for_each(|(b, (rho_b, vel_b))| {
+        .for_each(|(b, ((rho_b, vel_b), on_b))| {
             *rho_b = p.rho[b];
             *vel_b = p.vel[b];
+            *on_b = true;
             let nb = p.normal[b];
             if !p.kind[b].is_boundary() || nb == Vector::<T, D>::zeros() {
                 return;
             }
             let xg: [T; D] = ghost_pos[b].into();
             let nbrs = ghosts.neighbours(b);
-            if nbrs.clone().next().is_none() {
+            let (mut a, rhs, vel, any) = if nbrs.clone().next().is_none() {
+                ([[0.0; 4]; 4], [0.0; 4], [0.0; D], false)
+            } else {
+                ghost_sums(kernel, ghosts, &xg, nbrs, rec, rc2)
+            };
+            let a11 = a[0][0];
+            let nn: [f64; D] = std::array::from_fn(|k| nb[k].to_f64_lossless());
+            let len = nn.iter().map(|c| c * c).sum::<f64>().sqrt();
+            let unit: [f64; D] = std::array::from_fn(|k| nn[k] / len);
+            let vw: [f64; D] = std::array::from_fn(|k| p.vel[b][k].to_f64_lossless());
+            let tangential = |v: [f64; D]| -> Vector<T, D> {
+                let vn = (0..D).map(|k| v[k] * unit[k]).sum::<f64>();
+                Vector::<T, D>::from_fn(|k, _| T::lit(v[k] - vn * unit[k]))
+            };
+            if slip == Slip::WallVelocity {
+                if !any || a11 <= 0.0 {
+                    return;
+                }
+                let shepard = rhs[0] / a11;
+                let mut sol = rhs;
+                let det = solve_small(&mut a, &mut sol, n1);
+                let rho =
+                    if det.abs() >= MDBC_DETERMINANT_LIMIT && sol.iter().all(|v| v.is_finite()) {
+                        // sol = [rho_g, -grad rho_g]; x_b - x_g = -n_b.
+                        let mut r = sol[0];
+                        for k in 0..D {
+                            r += sol[k + 1] * nn[k];
+                        }
+                        r
+                    } else {
+                        shepard
+                    };
+                if rho.is_finite() {
+                    *rho_b = T::lit(rho).max(T::lit(rho0));
+                }
                 return;
             }
-            let (mut a, rhs, vel, any) = ghost_sums(kernel, ghosts, &xg, nbrs, rec, rc2);
-            let a11 = a[0][0];
+            // No-slip and free-slip (the mDBC of DualSPHysics's slip modes).
             if !any || a11 <= 0.0 {
+                // Not submerged: switched off, at rest density, the wall's velocity.
+                *on_b = false;
+                *rho_b = T::lit(rho0);
+                *vel_b = tangential(vw);
                 return;
             }
             let shepard = rhs[0] / a11;
-            let mut s = rhs;
-            let det = solve_small(&mut a, &mut s, n1);
-            let rho = if det.abs() >= MDBC_DETERMINANT_LIMIT && s.iter().all(|v| v.is_finite()) {
-                // s = [rho_g, -grad rho_g]; x_b - x_g = -n_b.
-                let mut r = s[0];
-                for k in 0..D {
-                    r += s[k + 1] * nb[k].to_f64_lossless();
-                }
-                r
+            let rho_g = if a11 < MDBC_KERNEL_SUM_LIMIT {
+                None
             } else {
-                shepard
+                let mut sol = rhs;
+                let mut lu = a;
+                let det = solve_small(&mut lu, &mut sol, n1);
+                let well = det.abs() >= MDBC_DETERMINANT_LIMIT
+                    && sol.iter().all(|v| v.is_finite())
+                    && scaled_condition(&a, n1, env.dp) <= MDBC_CONDITION_LIMIT;
+                Some(if well { sol[0] } else { shepard })
+            };
+            let rho = match rho_g {
+                // Little fluid around the ghost node: Shepard, never in tension.
+                None => shepard.max(rho0),
+                Some(rg) => {
+                    let pg = env.eos.pressure(rg);
+                    let aw = (env.wall_acc)(b);
+                    let force: f64 = (0..D).map(|k| (env.gravity[k] - aw[k]) * unit[k]).sum();
+                    // n^ . (x_b - x_g) = -|n_b|.
+                    let pb = pg + rho0 * force * (-len);
+                    env.eos.density(pb)
+                }
             };
             if rho.is_finite() {
-                *rho_b = T::lit(rho).max(rho0);
+                *rho_b = T::lit(rho);
             }
             let vg: [f64; D] = std::array::from_fn(|k| vel[k] / a11);
-            let vw: [f64; D] = std::array::from_fn(|k| p.vel[b][k].to_f64_lossless());
-            match slip {
-                Slip::WallVelocity => {}
-                Slip::NoSlip => {
-                    *vel_b = Vector::<T, D>::from_fn(|k, _| T::lit(2.0 * vw[k] - vg[k]));
-                }
-                Slip::FreeSlip => {
-                    let nn: [f64; D] = std::array::from_fn(|k| nb[k].to_f64_lossless());
-                    let len = nn.iter().map(|c| c * c).sum::<f64>().sqrt();
-                    let un = (0..D).map(|k| (vg[k] - vw[k]) * nn[k] / len).sum::<f64>();
-                    *vel_b = Vector::<T, D>::from_fn(|k, _| T::lit(vg[k] - 2.0 * un * nn[k] / len));
-                }
-            }
+            *vel_b = match slip {
+                Slip::NoSlip => tangential(std::array::from_fn(|k| 2.0 * vw[k] - vg[k])),
+                _ => tangential(vg),
+            };
         });
+}
+
+/// The scaled infinity-norm condition number `dp^2 ||A||_inf ||A^-1||_inf` of the `n x n`
+/// mDBC matrix (DualSPHysics `Mdbc2InfNorm3x3`/`Mdbc2InfNorm4x4`); infinite when `A` is
+/// singular.
+fn scaled_condition(a: &[[f64; 4]; 4], n: usize, dp: f64) -> f64 {
+    let norm = |m: &[[f64; 4]; 4]| -> f64 {
+        (0..n)
+            .map(|r| (0..n).map(|c| m[r][c].abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let mut inv = [[0.0f64; 4]; 4];
+    for c in 0..n {
+        let mut col = [0.0f64; 4];
+        col[c] = 1.0;
+        let mut lu = *a;
+        if solve_small(&mut lu, &mut col, n) == 0.0 {
+            return f64::INFINITY;
+        }
+        for r in 0..n {
+            inv[r][c] = col[r];
+        }
+    }
+    dp * dp * norm(a) * norm(&inv)
 }
 
 /// The sums of the first-order mDBC system at one ghost node `xg` over its candidate fluid
@@ -374,4 +496,39 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         any += lany[l];
     }
     (a, rhs, vel, any > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaled_condition_of_a_diagonal_matrix() {
+        // diag(2, 1e4, 4e4) at dp = 0.01: ||A|| ||A^-1|| = 4e4 * 0.5, times dp^2 = 2.
+        let mut a = [[0.0f64; 4]; 4];
+        a[0][0] = 2.0;
+        a[1][1] = 1e4;
+        a[2][2] = 4e4;
+        let c = scaled_condition(&a, 3, 0.01);
+        assert!((c - 2.0).abs() < 1e-12, "{c}");
+        // Singular: infinite.
+        a[2][2] = 0.0;
+        assert_eq!(scaled_condition(&a, 3, 0.01), f64::INFINITY);
+    }
+
+    #[test]
+    fn solve_small_gives_solution_and_determinant() {
+        let mut a = [[0.0f64; 4]; 4];
+        a[0] = [0.0, 2.0, 1.0, 0.0];
+        a[1] = [1.0, 1.0, 0.0, 0.0];
+        a[2] = [3.0, 0.0, 1.0, 0.0];
+        // Solution (1, 2, 3): rhs = A x.
+        let mut rhs = [7.0, 3.0, 6.0, 0.0];
+        let det = solve_small(&mut a, &mut rhs, 3);
+        // det = 0 (0 - 0) - 2 (1 - 0) + 1 (0 - 3) = -5.
+        assert!((det + 5.0).abs() < 1e-12, "{det}");
+        for (k, want) in [1.0, 2.0, 3.0].iter().enumerate() {
+            assert!((rhs[k] - want).abs() < 1e-12, "{rhs:?}");
+        }
+    }
 }

@@ -288,6 +288,17 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             hydro_coef: T::lit(rho0 * g_abs / self.eos.b()),
         };
         let mut particles = self.particles;
+        // The particle spacing from the mean fluid particle volume m / rho0.
+        let (vol, nf) = (0..n)
+            .filter(|&i| particles.kind[i].is_fluid())
+            .fold((0.0, 0usize), |(v, c), i| {
+                (v + particles.mass[i].to_f64_lossless() / rho0, c + 1)
+            });
+        let dp = if nf > 0 {
+            (vol / nf as f64).powf(1.0 / D as f64)
+        } else {
+            0.0
+        };
         for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
             *pr = self.eos.pressure(r);
         }
@@ -338,6 +349,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             } else {
                 Vec::new()
             },
+            mdbc_on: if mdbc { vec![true; n] } else { Vec::new() },
+            dp,
+            motion_time: 0.0,
             shifting: self
                 .shifting
                 .map(|s| super::shifting::ShiftState::new(s, n)),

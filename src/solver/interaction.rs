@@ -16,8 +16,12 @@
 //!
 //! A boundary particle `a` (DBC, Crespo et al. 2007, CMC 5) takes only the continuity term,
 //! from fluid neighbours; boundary-boundary pairs contribute nothing. Under mDBC boundary
-//! particles are skipped (their density comes from `solver/boundary.rs`) and the fluid sees
-//! the velocity that pass chose for them.
+//! particles are skipped (their density comes from `solver/boundary.rs`). A boundary
+//! neighbour shows the fluid its wall velocity in continuity; under the no-slip and free-slip
+//! mDBC modes the viscous term (and the time-step term) sees instead the tangential velocity
+//! that `solver/boundary.rs` extrapolated for it, handed in as a separate array
+//! ([`Derived::visc_vel`]); DualSPHysics 5.4, `JSphCpu::InteractionForcesFluid` with
+//! `MDBC2_KEEPVEL` (English et al. 2022, Comput. Part. Mech. 9, section 2.3).
 //!
 //! Layout for speed: every pass first packs what a neighbour contributes (position, the
 //! velocity it shows, density, pressure, mass, fluid mask) into one record of `2 D + 4`
@@ -80,11 +84,14 @@ pub(crate) struct Rates<'a, T: Real, const D: usize> {
     pub pairs: &'a mut [u32],
 }
 
-/// Per-particle inputs of a pass: the packed records ([`pack_records`]) and whether boundary
-/// particles take the continuity equation (DBC).
-pub(crate) struct Derived<'a, T: Real> {
+/// Per-particle inputs of a pass: the packed records ([`pack_records`]), whether boundary
+/// particles take the continuity equation (DBC), and, where the viscous term sees other
+/// velocities than continuity (mDBC no-slip and free-slip), the velocity each particle shows
+/// the viscous term (fluid particles: their own).
+pub(crate) struct Derived<'a, T: Real, const D: usize> {
     pub rec: &'a [T],
     pub boundary_continuity: bool,
+    pub visc_vel: Option<&'a [Vector<T, D>]>,
 }
 
 /// Packs the record of every particle: `[x (D), v (D), rho, P, m, fluid mask]`, where `v` is
@@ -117,6 +124,8 @@ pub(crate) fn pack_records<T: Real, const D: usize>(
 /// The candidate records of one particle, copied into a local buffer.
 struct Batch<T: Real> {
     rec: [T; CAP * REC_MAX],
+    /// The candidates' viscous velocities ([`Derived::visc_vel`]), `D` per candidate.
+    vt: [T; CAP * 3],
 }
 
 /// Lane-wise partial sums of one particle.
@@ -146,6 +155,7 @@ struct Ctx<'a, T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     env: &'a PairEnv<T>,
     list: &'a NeighbourList<T, D>,
     rec: &'a [T],
+    visc_vel: Option<&'a [Vector<T, D>]>,
     kind: &'a [ParticleKind],
 }
 
@@ -158,7 +168,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
     env: &PairEnv<T>,
     list: &NeighbourList<T, D>,
     kind: &[ParticleKind],
-    derived: &Derived<'_, T>,
+    derived: &Derived<'_, T, D>,
     out: Rates<'_, T, D>,
 ) {
     let c = Ctx {
@@ -168,6 +178,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         env,
         list,
         rec: derived.rec,
+        visc_vel: derived.visc_vel,
         kind,
     };
     let skip_boundary = !derived.boundary_continuity;
@@ -181,6 +192,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .for_each_init(
             || Batch::<T> {
                 rec: [T::zero(); CAP * REC_MAX],
+                vt: [T::zero(); CAP * 3],
             },
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
                 if skip_boundary && kind[a].is_boundary() {
@@ -264,6 +276,11 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         while len < CAP {
             let Some(b) = nbrs.next() else { break };
             batch.rec[len * s..(len + 1) * s].copy_from_slice(&c.rec[b * s..(b + 1) * s]);
+            if let Some(vt) = c.visc_vel {
+                for k in 0..D {
+                    batch.vt[len * D + k] = vt[b][k];
+                }
+            }
             len += 1;
         }
         if len == 0 {
@@ -272,9 +289,19 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         let padded = len.div_ceil(LANES) * LANES;
         for i in len..padded {
             batch.rec[i * s..(i + 1) * s].copy_from_slice(own);
+            if let Some(vt) = c.visc_vel {
+                for k in 0..D {
+                    batch.vt[i * D + k] = vt[a][k];
+                }
+            }
         }
         if c.kind[a].is_fluid() {
-            fluid_pairs(c, batch, padded, len, own, &mut sums);
+            match c.visc_vel {
+                None => fluid_pairs::<T, K, V, F, D, false>(c, batch, padded, len, own, &mut sums),
+                Some(_) => {
+                    fluid_pairs::<T, K, V, F, D, true>(c, batch, padded, len, own, &mut sums)
+                }
+            }
         } else {
             boundary_pairs(c, batch, padded, len, own, &mut sums);
         }
@@ -325,9 +352,19 @@ fn geometry<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usiz
 }
 
 /// Pair terms of a fluid particle over a padded batch: one fused loop over the lanes of each
-/// chunk, whose body the compiler vectorises across lanes (lane-local sums).
+/// chunk, whose body the compiler vectorises across lanes (lane-local sums). With `SPLIT` the
+/// viscous and time-step terms take the velocity difference from the batch's viscous
+/// velocities (a fluid particle's own velocity, or a wall's extrapolated tangential one),
+/// continuity the one in the records.
 #[inline(always)]
-fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+fn fluid_pairs<
+    T: Real,
+    K: Kernel,
+    V: Viscosity,
+    F: DensityDiffusion,
+    const D: usize,
+    const SPLIT: bool,
+>(
     c: &Ctx<'_, T, K, V, F, D>,
     batch: &Batch<T>,
     padded: usize,
@@ -356,6 +393,19 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
                 v_ab[k] = own[D + k] - rb[D + k];
                 vr += v_ab[k] * r[k];
             }
+            // The velocity difference the viscous term sees.
+            let (v_visc, vr_visc) = if SPLIT {
+                let mut dv = [T::zero(); D];
+                let mut dvr = T::zero();
+                for k in 0..D {
+                    // A fluid particle's viscous velocity is its own (the record's).
+                    dv[k] = own[D + k] - batch.vt[i * D + k];
+                    dvr += dv[k] * r[k];
+                }
+                (dv, dvr)
+            } else {
+                (v_ab, vr)
+            };
             let rho_b = rb[2 * D];
             let m_b = rb[2 * D + 2];
             let mask = rb[2 * D + 3];
@@ -365,7 +415,7 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
             let mfb = m_b * fac * inv_rho_b;
             let pair = Pair {
                 r2,
-                vr,
+                vr: vr_visc,
                 fac,
                 rho_a,
                 rho_b,
@@ -377,11 +427,11 @@ fn fluid_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
             let (x, y) = visc.coefficients(&pair, env);
             let c_r = x - mfb * (pa + rb[2 * D + 1]) * inv_rho_a;
             for k in 0..D {
-                s_acc[k][l] += c_r * r[k] + y * v_ab[k];
+                s_acc[k][l] += c_r * r[k] + y * v_visc[k];
             }
             let dd = diff.drho(&pair, r[D - 1], env);
             s_drho[l] += mfb * vr * rho_a + mask * dd;
-            let t = inside * vr * inv_r2_eta2;
+            let t = inside * vr_visc * inv_r2_eta2;
             s_vmax[l] = if t > s_vmax[l] { t } else { s_vmax[l] };
             s_count[l] += inside;
         }

@@ -30,12 +30,14 @@ pub mod presets;
 mod shifting;
 mod stats;
 
-pub use boundary::{BoundaryMethod, MDBC_DETERMINANT_LIMIT, Slip};
+pub use boundary::{
+    BoundaryMethod, MDBC_CONDITION_LIMIT, MDBC_DETERMINANT_LIMIT, MDBC_KERNEL_SUM_LIMIT, Slip,
+};
 pub use builder::{DEFAULT_SKIN, SolverBuilder};
 pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
-pub use motion::{Motion, Rotation, SeriesTranslation, Translation};
-pub use shifting::{ShiftMode, Shifting};
+pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
+pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
 pub use stats::{PhaseTimes, RunStats};
 
 use crate::dim::Vector;
@@ -82,6 +84,12 @@ pub struct Solver<
     boundary: BoundaryMethod,
     mdbc_rho: Vec<T>,
     vel_int: Vec<Vector<T, D>>,
+    /// mDBC no-slip and free-slip: false for boundary particles switched off this pass.
+    mdbc_on: Vec<bool>,
+    /// Particle spacing (m), from the fluid particles' volume `m / rho0`.
+    dp: f64,
+    /// The time the boundaries were last moved to (s): the stage time of the motions.
+    motion_time: f64,
     shifting: Option<shifting::ShiftState<T, D>>,
     cfl: f64,
     dt_min: f64,
@@ -264,7 +272,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             + b(&p.normal)
             + b(&p.normal_ref);
         let rates = b(&self.acc) + b(&self.drho) + b(&self.visc_dt) + b(&self.pairs);
-        let mdbc = b(&self.mdbc_rho) + b(&self.vel_int) + b(&self.ghost_pos);
+        let mdbc = b(&self.mdbc_rho) + b(&self.vel_int) + b(&self.ghost_pos) + b(&self.mdbc_on);
         let shifting = self.shifting.as_ref().map_or(0, |s| s.bytes());
         particles
             + rates
@@ -483,22 +491,40 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         );
         let t2 = Instant::now();
         if let BoundaryMethod::Mdbc(slip) = self.boundary {
+            let (motions, p, t) = (&self.motions, &self.particles, self.motion_time);
+            let wall_acc = |b: usize| -> [f64; D] {
+                match motions.get(p.motion[b] as usize) {
+                    Some(mo) => {
+                        let r = p.pos_ref[b].map(|c| c.to_f64_lossless());
+                        mo.acceleration(&r, t).into()
+                    }
+                    None => [0.0; D],
+                }
+            };
+            let env = boundary::MdbcEnv {
+                eos: &self.eos,
+                gravity: std::array::from_fn(|k| self.gravity[k].to_f64_lossless()),
+                dp: self.dp,
+                wall_acc: &wall_acc,
+            };
             boundary::mdbc_correct(
                 &self.kernel,
                 &self.ghosts,
                 &self.ghost_pos,
-                &self.particles,
+                p,
                 &self.rec,
-                self.env.rho0,
                 slip,
-                &mut self.mdbc_rho,
-                &mut self.vel_int,
+                &env,
+                boundary::MdbcOut {
+                    rho: &mut self.mdbc_rho,
+                    visc_vel: &mut self.vel_int,
+                    active: &mut self.mdbc_on,
+                },
             );
             std::mem::swap(&mut self.particles.rho, &mut self.mdbc_rho);
-            let extrapolated = self.boundary.extrapolates_velocity();
             let s = interaction::record_len(D);
             let p = &mut self.particles;
-            let vel_int = &self.vel_int;
+            let on = &self.mdbc_on;
             self.rec
                 .par_chunks_mut(s)
                 .zip(p.press.par_iter_mut())
@@ -512,10 +538,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                     *pr = eos.pressure(rho);
                     r[2 * D] = rho;
                     r[2 * D + 1] = *pr;
-                    if extrapolated {
-                        for k in 0..D {
-                            r[D + k] = vel_int[i][k];
-                        }
+                    // A switched-off boundary particle takes no part in the fluid's sums.
+                    if !on[i] {
+                        r[2 * D + 2] = T::zero();
                     }
                 });
         }
@@ -531,6 +556,11 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &interaction::Derived {
                 rec: &self.rec,
                 boundary_continuity: self.boundary == BoundaryMethod::Dbc,
+                visc_vel: if self.boundary.extrapolates_velocity() {
+                    Some(&self.vel_int)
+                } else {
+                    None
+                },
             },
             interaction::Rates {
                 acc: &mut self.acc,
@@ -606,6 +636,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     }
 
     fn move_boundaries(&mut self, t: f64) {
+        self.motion_time = t;
         if self.motions.is_empty() {
             return;
         }

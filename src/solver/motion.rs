@@ -9,7 +9,19 @@ pub trait Motion<const D: usize>: Send + Sync {
     fn position(&self, x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D>;
     /// Velocity (m/s) at time `t` (s) of that particle.
     fn velocity(&self, x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D>;
+    /// Acceleration (m/s^2) at time `t` (s) of that particle, used by the pressure cloning of
+    /// the no-slip and free-slip mDBC. By default the central difference of
+    /// [`Motion::velocity`] over `t -/+` [`ACCELERATION_STEP`] (second order; for a paddle
+    /// signal of period `T` its relative error is about `(2 pi ACCELERATION_STEP / T)^2 / 6`,
+    /// below 1e-6 for `T >= 0.5 s`).
+    fn acceleration(&self, x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D> {
+        let e = ACCELERATION_STEP;
+        (self.velocity(x_ref, t + e) - self.velocity(x_ref, t - e)) / (2.0 * e)
+    }
 }
+
+/// Time step (s) of the default [`Motion::acceleration`] (a central difference).
+pub const ACCELERATION_STEP: f64 = 1e-4;
 
 /// A translation `x = x_ref + displacement(t)`, `v = velocity(t)` given by two functions of
 /// time (e.g. a piston stroke and its derivative).
@@ -82,6 +94,31 @@ impl SeriesTranslation {
         let j = ts.partition_point(|&s| s <= t).clamp(1, n - 1);
         (xs[j] - xs[j - 1]) / (ts[j] - ts[j - 1])
     }
+
+    /// The acceleration at `t` (m/s^2): the second divided difference of the samples,
+    /// `a_j = 2 (s_(j+1/2) - s_(j-1/2)) / (t_(j+1) - t_(j-1))` with `s` the slopes of the
+    /// segments, at the inner samples (zero at the first and last), interpolated linearly
+    /// between samples (the piecewise-linear position itself has zero acceleration inside a
+    /// segment and an impulse at each sample; this is the acceleration of the signal the
+    /// samples stand for, to second order in the sample spacing); zero outside the series.
+    pub fn acceleration_at(&self, t: f64) -> f64 {
+        let (ts, xs) = (self.series.time(), self.series.position());
+        let n = ts.len();
+        if n < 3 || t < ts[0] || t >= ts[n - 1] {
+            return 0.0;
+        }
+        let knot = |j: usize| -> f64 {
+            if j == 0 || j + 1 >= n {
+                return 0.0;
+            }
+            let s1 = (xs[j + 1] - xs[j]) / (ts[j + 1] - ts[j]);
+            let s0 = (xs[j] - xs[j - 1]) / (ts[j] - ts[j - 1]);
+            2.0 * (s1 - s0) / (ts[j + 1] - ts[j - 1])
+        };
+        let j = ts.partition_point(|&s| s <= t).clamp(1, n - 1);
+        let f = (t - ts[j - 1]) / (ts[j] - ts[j - 1]);
+        knot(j - 1) * (1.0 - f) + knot(j) * f
+    }
 }
 
 impl<const D: usize> Motion<D> for SeriesTranslation {
@@ -98,6 +135,13 @@ impl<const D: usize> Motion<D> for SeriesTranslation {
             v[self.axis] = self.speed_at(t);
         }
         v
+    }
+    fn acceleration(&self, _x_ref: &Vector<f64, D>, t: f64) -> Vector<f64, D> {
+        let mut a = Vector::<f64, D>::zeros();
+        if self.axis < D {
+            a[self.axis] = self.acceleration_at(t);
+        }
+        a
     }
 }
 

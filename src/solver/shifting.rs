@@ -23,6 +23,24 @@
 //! see about half a support of neighbours, `div r ~ d/2`, and the detection switches them off
 //! as it does at a free surface).
 //!
+//! Near the free surface ([`SurfaceTreatment`]): by default ([`SurfaceTreatment::Scaled`])
+//! the shift is scaled by `s_a` as above, which zeroes it at the surface but keeps its normal
+//! component (the one that moves particles across the surface and flattens the wave) just
+//! below it. [`SurfaceTreatment::Tangential`] removes the normal component near the surface
+//! instead (Lind et al. 2012, section 3.2, `dr_a = -D_s (I - n n^T) grad C_a` at the surface;
+//! blended inwards as DualSPHysics 5.4's advanced shifting does, `JSphCpu_preloop.cpp`):
+//! - surface particles are those with `div r_a < thr`; their normal is
+//!   `n_a = -grad C_a / |grad C_a|` (outwards);
+//! - a particle with surface neighbours takes the kernel-weighted mean of their normals,
+//!   normalised, and its distance to the surface `d_a = max(0, min_b (x_b - x_a) . n_b)`;
+//! - `dr_a = -A h |v_a| dt (grad C_a - theta_a n_a (n_a . grad C_a))`, clipped as above, with
+//!   `theta_a = 1` on the surface and within `h` of it, falling linearly to 0 at `2 h`
+//!   (DualSPHysics's blending); interior particles (no surface neighbour) take the full
+//!   shift, with no `div r` scaling.
+//!
+//! Without the ALE terms of DualSPHysics's advanced shifting (Oger et al. 2016) in
+//! continuity and momentum: density and velocity are not corrected for the shift.
+//!
 //! Differences from DualSPHysics, on purpose: the scaling factor is clamped to at most 1
 //! (DualSPHysics lets it exceed 1 where `div r > d`, e.g. in a compressed cluster); the pass
 //! runs at the end of a step on the positions and velocities at `t^(n+1)` (as in Lind et al.,
@@ -51,6 +69,19 @@ pub enum ShiftMode {
     FluidOnly,
 }
 
+/// How the shift is treated near the free surface (module docs give the formulas).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SurfaceTreatment {
+    /// Scaled by `clamp((div r - thr)/(d - thr), 0, 1)`: zero at the surface, the normal
+    /// component kept below it (DualSPHysics's `ShiftTFS`; the default).
+    #[default]
+    Scaled,
+    /// The normal component removed on the surface and within `h` of it, blended back to the
+    /// full shift at `2 h` (Lind et al. 2012; DualSPHysics 5.4's advanced shifting without
+    /// its ALE terms).
+    Tangential,
+}
+
 /// Particle-shifting options (Lind et al. 2012; Nunziata 2025, eqs. 2.26-2.29; module docs give the
 /// formulas). Pass one to [`crate::solver::SolverBuilder::shifting`]; without it no shifting
 /// code runs.
@@ -72,6 +103,7 @@ pub struct Shifting {
     threshold: Option<f64>,
     max_shift: f64,
     mode: ShiftMode,
+    surface: SurfaceTreatment,
 }
 
 impl Shifting {
@@ -131,24 +163,44 @@ impl Shifting {
             threshold,
             max_shift,
             mode,
+            surface: SurfaceTreatment::Scaled,
         })
     }
 
     /// With coefficient `A` (> 0; error field `shifting.coefficient`).
     pub fn with_coefficient(self, coefficient: f64) -> Result<Self, ConfigError> {
-        Self::custom(coefficient, self.threshold, self.max_shift, self.mode)
+        Ok(Self {
+            surface: self.surface,
+            ..Self::custom(coefficient, self.threshold, self.max_shift, self.mode)?
+        })
+    }
+
+    /// With the treatment near the free surface.
+    pub fn with_surface(self, surface: SurfaceTreatment) -> Self {
+        Self { surface, ..self }
+    }
+
+    /// The treatment near the free surface.
+    pub fn surface(&self) -> SurfaceTreatment {
+        self.surface
     }
 
     /// With the free-surface threshold on `div r` (`>= 0` and below the dimension; error
     /// field `shifting.threshold`). A threshold of 0 keeps the linear scaling `div r / d` but
     /// switches no particle off.
     pub fn with_threshold(self, threshold: f64) -> Result<Self, ConfigError> {
-        Self::custom(self.coefficient, Some(threshold), self.max_shift, self.mode)
+        Ok(Self {
+            surface: self.surface,
+            ..Self::custom(self.coefficient, Some(threshold), self.max_shift, self.mode)?
+        })
     }
 
     /// With the clipping length per component (m, > 0; error field `shifting.max_shift`).
     pub fn with_max_shift(self, max_shift: f64) -> Result<Self, ConfigError> {
-        Self::custom(self.coefficient, self.threshold, max_shift, self.mode)
+        Ok(Self {
+            surface: self.surface,
+            ..Self::custom(self.coefficient, self.threshold, max_shift, self.mode)?
+        })
     }
 
     /// With the neighbour mode.
@@ -216,22 +268,31 @@ pub(crate) struct ShiftState<T: Real, const D: usize> {
     pub shift: Vec<Vector<T, D>>,
     /// The last `div r` per particle (0 for boundary particles).
     pub div_r: Vec<T>,
+    /// [`SurfaceTreatment::Tangential`]: the outward normal of each surface particle (zero
+    /// elsewhere); empty otherwise.
+    normal: Vec<Vector<T, D>>,
 }
 
 impl<T: Real, const D: usize> ShiftState<T, D> {
     /// Bytes held by the buffers.
     pub fn bytes(&self) -> usize {
         self.vol.capacity() * std::mem::size_of::<T>()
-            + self.shift.capacity() * std::mem::size_of::<Vector<T, D>>()
+            + (self.shift.capacity() + self.normal.capacity()) * std::mem::size_of::<Vector<T, D>>()
             + self.div_r.capacity() * std::mem::size_of::<T>()
     }
 
     pub fn new(config: Shifting, n: usize) -> Self {
+        let tangential = config.surface == SurfaceTreatment::Tangential;
         Self {
             config,
             vol: vec![T::zero(); n],
             shift: vec![Vector::<T, D>::zeros(); n],
             div_r: vec![T::zero(); n],
+            normal: if tangential {
+                vec![Vector::<T, D>::zeros(); n]
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -268,26 +329,122 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
             clip: T::lit(self.config.max_shift),
         };
         let (vol, pos, vel, kind) = (&self.vol[..], &p.pos[..], &p.vel[..], &p.kind[..]);
-        self.shift
-            .par_iter_mut()
-            .zip(self.div_r.par_iter_mut())
-            .enumerate()
-            .for_each(|(a, (dr, div))| {
-                if kind[a].is_boundary() {
-                    *dr = Vector::<T, D>::zeros();
-                    *div = T::zero();
-                    return;
-                }
-                let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
-                *div = div_r;
-                *dr = displacement(&params, grad_c, div_r, vel[a].norm());
-            });
+        if self.config.surface == SurfaceTreatment::Tangential {
+            let out = (
+                &mut self.shift[..],
+                &mut self.div_r[..],
+                &mut self.normal[..],
+            );
+            tangential(kernel, cells, &params, (vol, pos, vel, kind), out);
+        } else {
+            self.shift
+                .par_iter_mut()
+                .zip(self.div_r.par_iter_mut())
+                .enumerate()
+                .for_each(|(a, (dr, div))| {
+                    if kind[a].is_boundary() {
+                        *dr = Vector::<T, D>::zeros();
+                        *div = T::zero();
+                        return;
+                    }
+                    let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
+                    *div = div_r;
+                    *dr = displacement(&params, grad_c, div_r, vel[a].norm());
+                });
+        }
         let shift = &self.shift;
         p.pos
             .par_iter_mut()
             .zip(shift.par_iter())
             .for_each(|(x, dr)| *x += dr);
     }
+}
+
+/// What [`tangential`] reads: volumes, positions, velocities, kinds.
+type ShiftInputs<'a, T, const D: usize> = (
+    &'a [T],
+    &'a [Vector<T, D>],
+    &'a [Vector<T, D>],
+    &'a [crate::particles::ParticleKind],
+);
+
+/// What [`tangential`] writes: displacements, `div r`, surface normals.
+type ShiftOutputs<'a, T, const D: usize> =
+    (&'a mut [Vector<T, D>], &'a mut [T], &'a mut [Vector<T, D>]);
+
+/// [`SurfaceTreatment::Tangential`]: a first pass stores `grad C` (in `shift`), `div r` and
+/// the surface normals; a second pass blends the normal component out near the surface and
+/// writes the displacement over `grad C`.
+fn tangential<T: Real, K: Kernel, const D: usize>(
+    kernel: &KernelContext<T, K, D>,
+    cells: &CellList<T, D>,
+    c: &Params<T>,
+    (vol, pos, vel, kind): ShiftInputs<'_, T, D>,
+    (shift, div_r, normal): ShiftOutputs<'_, T, D>,
+) {
+    let thr = c.thr;
+    shift
+        .par_iter_mut()
+        .zip(div_r.par_iter_mut())
+        .zip(normal.par_iter_mut())
+        .enumerate()
+        .for_each(|(a, ((g, div), n))| {
+            *g = Vector::<T, D>::zeros();
+            *n = Vector::<T, D>::zeros();
+            *div = T::zero();
+            if kind[a].is_boundary() {
+                return;
+            }
+            let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
+            *div = div_r;
+            *g = Vector::<T, D>::from(grad_c);
+            let len = g.norm();
+            if div_r < thr && len > T::zero() {
+                *n = -*g / len;
+            }
+        });
+    let h = kernel.h();
+    let (div_r, normal) = (&*div_r, &*normal);
+    shift.par_iter_mut().enumerate().for_each(|(a, dr)| {
+        if kind[a].is_boundary() {
+            return;
+        }
+        let g = *dr;
+        let (n, theta) = if div_r[a] < thr {
+            // A surface particle: its own normal (none for an isolated one: no shift).
+            if normal[a] == Vector::<T, D>::zeros() {
+                *dr = Vector::<T, D>::zeros();
+                return;
+            }
+            (normal[a], T::one())
+        } else {
+            let mut sum = Vector::<T, D>::zeros();
+            let mut dist = T::lit(f64::INFINITY);
+            cells.for_each_neighbour_raw(pos, &pos[a], |b, r, r2| {
+                let nb = normal[b];
+                if b == a || nb == Vector::<T, D>::zeros() {
+                    return;
+                }
+                sum += nb * kernel.w(r2.sqrt());
+                // (x_b - x_a) . n_b, with r = x_a - x_b.
+                let mut d = T::zero();
+                for k in 0..D {
+                    d -= r[k] * nb[k];
+                }
+                dist = dist.min(d.max(T::zero()));
+            });
+            let len = sum.norm();
+            if len > T::zero() {
+                let theta = (T::lit(2.0) - dist / h).max(T::zero()).min(T::one());
+                (sum / len, theta)
+            } else {
+                (Vector::<T, D>::zeros(), T::zero())
+            }
+        };
+        let gt = g - n * (theta * n.dot(&g));
+        let f = -(c.coef * vel[a].norm());
+        *dr = Vector::<T, D>::from_fn(|k, _| (f * gt[k]).max(-c.clip).min(c.clip));
+    });
 }
 
 /// The step-dependent constants of the displacement.

@@ -38,7 +38,7 @@ pub struct Case {
     pub output: OutputSection,
 }
 
-/// `[tank]`: geometry of the numerical wave tank (seed Table 4.1).
+/// `[tank]`: geometry of the numerical wave tank (Nunziata 2025, Table 4.1).
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TankSection {
@@ -160,7 +160,7 @@ pub struct CalibrationSection {
     pub phase_lag: Option<f64>,
 }
 
-/// `[numerics]` (seed Table 4.2 defaults).
+/// `[numerics]` (Nunziata 2025, Table 4.2 defaults).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSection {
@@ -193,7 +193,7 @@ pub struct NumericsSection {
     /// Shifting coefficient `A` (default 2).
     pub shifting_coefficient: Option<f64>,
     /// `mdbc` (default: mDBC with the wall velocity, as `TankScene::solver_builder`),
-    /// `mdbc_noslip` (the seed's Table 4.2), `mdbc_freeslip` or `dbc`.
+    /// `mdbc_noslip` (Nunziata 2025, Table 4.2), `mdbc_freeslip` or `dbc`.
     pub boundary: String,
     /// Scalar of the particle state and the pair loop: `f32` or `f64` (see
     /// [`crate::validate::DEFAULT_PRECISION`] when absent). Outputs are written in f64 either
