@@ -1,8 +1,8 @@
-//! The wave-tank builder's particles, normals, domain and gauges, without running: lattice
+//! The wave-tank builder's particles, normals, domain and gauges (without running): lattice
 //! alignment (fluid and boundary exactly dp apart), mDBC normals for every boundary particle
 //! a fluid particle can see (flat walls, corners, the beach slope, side walls), the paddle's
-//! motion, still-water gauge readings against the known level, and configuration errors that
-//! name their field.
+//! motion and configuration errors that name their field; and the still-water gauge readings
+//! against the known level after the tank has settled (2 s run, the 3D flume in the slow tier).
 
 use sphwave::Real;
 use sphwave::kernel::{Kernel, WendlandC2};
@@ -10,7 +10,8 @@ use sphwave::neighbours::Axis;
 use sphwave::particles::{ParticleKind, Particles};
 use sphwave::probe::GaugeRecorder;
 use sphwave::solver::presets::DualSphysics;
-use sphwave::tank::{Sides, WaveTank};
+use sphwave::tank::{Drive, Sides, WaveTank};
+use sphwave::wave::MotionSeries;
 
 fn coords<const D: usize>(p: &Particles<f64, D>, i: usize) -> [f64; D] {
     std::array::from_fn(|k| p.pos[i][k].to_f64_lossless())
@@ -188,12 +189,14 @@ fn narrow_3d_flume_with_walls_or_periodic() {
     }
 }
 
-/// The still-water level read by the tank's gauges at t = 0, against the lattice's free
-/// surface (half a spacing above the top fluid row): the issue asks for an error below 0.1 dp.
-fn still_level_error<const D: usize>(tank: WaveTank<D>) -> f64 {
-    let mut scene = tank.build::<f64>().unwrap();
+/// The still-water level read by the tank's gauges after `settle` seconds with the paddle held
+/// still (its signal a displacement of zero): the largest |eta| over the gauges and the samples
+/// (every 0.1 s) from `settle / 2` on, in units of dp, and the same at t = 0.
+fn still_level_error<const D: usize>(tank: WaveTank<D>, settle: f64) -> (f64, f64) {
+    let still = MotionSeries::new(vec![0.0, 1e3], vec![0.0, 0.0]).unwrap();
+    let mut scene = tank.drive(Drive::Series(still)).build::<f64>().unwrap();
     let dp = scene.dp;
-    let s: DualSphysics<D> = scene
+    let mut s: DualSphysics<D> = scene
         .solver_builder::<WendlandC2, _, _, _>()
         .unwrap()
         .build()
@@ -202,24 +205,63 @@ fn still_level_error<const D: usize>(tank: WaveTank<D>) -> f64 {
     for (i, g) in scene.gauges.iter().enumerate() {
         rec.add_surface(format!("g{i}"), g.clone());
     }
-    rec.sample(&s);
-    let worst = (0..scene.gauges.len())
+    s.run_until(settle, rec.interval(), |s| rec.sample(s))
+        .unwrap();
+    let worst = |from: f64| {
+        let times = rec.times();
+        (0..scene.gauges.len())
+            .flat_map(|i| {
+                let c = rec.column(i).unwrap();
+                (0..c.len())
+                    .filter(move |&k| times[k] >= from - 1e-9)
+                    .map(move |k| c[k])
+            })
+            .fold(0.0f64, |m, e| m.max(e.abs()))
+            / dp
+    };
+    let at_start = (0..scene.gauges.len())
         .map(|i| rec.column(i).unwrap()[0].abs())
-        .fold(0.0, f64::max);
-    worst / dp
+        .fold(0.0, f64::max)
+        / dp;
+    (at_start, worst(0.5 * settle))
 }
 
+/// The default case's tank (`cases/default.toml`: 0.3 m deep, dp = 0.02 m, coefsound 10,
+/// damping from 2 to 3 wavelengths; here the `DualSphysics` preset's viscosity and diffusion),
+/// 2 s of still water.
 #[test]
-fn still_water_gauges_read_the_level_within_a_tenth_of_dp() {
-    let e2 = still_level_error(
+fn still_water_gauges_read_the_level_after_settling_2d() {
+    let (e0, e) = still_level_error(
         WaveTank::<2>::regular(0.04, 0.8)
             .unwrap()
             .depth(0.3)
             .unwrap()
             .dp(0.02)
+            .unwrap()
+            .coefsound(10.0)
+            .unwrap()
+            .damping(2.0, 3.0, 10.0)
+            .unwrap()
+            .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
             .unwrap(),
+        2.0,
     );
-    let e3 = still_level_error(
+    println!("2D still water: |eta| at t = 0 {e0:.4} dp, largest over 1-2 s {e:.4} dp");
+    // Measured: 0.0021 dp at t = 0 (the lattice as built, its surface half a spacing above
+    // the top row); 0.060 dp over 1-2 s (the settling slosh, largest at t = 1.7 s at the gauge
+    // nearest the paddle; the f32 run reads 0.059, and perturbing the positions by +-1e-12 m
+    // does not move it in four digits). Margins: 0.008 dp at t = 0, 0.02 dp (a third of the
+    // value) after settling, so that the bound, 0.08 dp, stays below the tenth of a spacing a
+    // still-water gauge must read.
+    assert!(e0 < 0.0021 + 0.008, "t = 0: {e0} dp");
+    assert!(e < 0.060 + 0.02, "largest |eta| over 1-2 s: {e} dp");
+}
+
+/// The narrow 3D flume, periodic across (10 k particles), 2 s of still water.
+#[test]
+#[ignore = "slow: 2 s of a 3D flume"]
+fn still_water_gauges_read_the_level_after_settling_3d() {
+    let (e0, e) = still_level_error(
         WaveTank::<3>::regular(0.04, 0.8)
             .unwrap()
             .depth(0.2)
@@ -234,9 +276,13 @@ fn still_water_gauges_read_the_level_within_a_tenth_of_dp() {
             .unwrap()
             .gauges(&[0.5, 1.0])
             .unwrap(),
+        2.0,
     );
-    println!("still-water gauge error: 2D {e2:.4} dp, 3D {e3:.4} dp");
-    assert!(e2 < 0.1 && e3 < 0.1, "2D {e2} dp, 3D {e3} dp");
+    println!("3D still water: |eta| at t = 0 {e0:.4} dp, largest over 1-2 s {e:.4} dp");
+    // Measured: 0.0004 dp at t = 0, 0.054 dp over 1-2 s. Margins as in 2D: 0.008 dp at t = 0,
+    // 0.02 dp (about a third of the value) after settling, the bound below a tenth of dp.
+    assert!(e0 < 0.0004 + 0.008, "t = 0: {e0} dp");
+    assert!(e < 0.054 + 0.02, "largest |eta| over 1-2 s: {e} dp");
 }
 
 #[test]
