@@ -5,6 +5,9 @@
 //! - a short, coarse focused group (band 1.0-1.6 Hz, crest 3 cm at t = 8 s of a 16 s record at
 //!   one peak wavelength, dp = 0.025 m): the amplitude and phase errors of the dominant
 //!   components fall over the first three iterations.
+//!
+//! Both are in the slow tier (`cargo test --release -- --ignored`); the fast tier runs the SPH
+//! flume through `sphwave calibrate` in `tests/cli.rs` and `tests/cli_precision.rs`.
 
 use sphwave::calibration::{
     CalibrationError, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,
@@ -41,6 +44,7 @@ fn flume(control_over_lambda: f64, dp: f64, damping: (f64, f64)) -> Flume2 {
 }
 
 #[test]
+#[ignore = "slow: up to 4 SPH tank runs of 7 periods"]
 fn regular_wave_converges_to_five_percent_within_four_iterations() {
     let mut f = flume(1.0, 0.02, (2.0, 3.0));
     let target = RegularTarget::new(0.04, 0.8, 0.0).unwrap();
@@ -69,6 +73,7 @@ fn regular_wave_converges_to_five_percent_within_four_iterations() {
 }
 
 #[test]
+#[ignore = "slow: 3 SPH tank runs of a 16 s record"]
 fn focused_group_errors_fall_over_the_first_iterations() {
     // A 16 s record (ten components in the band, 1/16 Hz apart) focused at its middle: with
     // fewer, longer-spaced components (an 8 s record, five components) the periodic target's
