@@ -1,13 +1,15 @@
 //! The pair loop's run-time-selected vector code paths (AVX-512F, AVX2, baseline) compute
-//! bitwise identical results: a short 2D dam break and a 3D box run once on the widest path the
-//! CPU offers and once forced onto the baseline path, and every particle's position, velocity
-//! and density (matched by id) must be equal as raw floats.
+//! bitwise identical results: a short 2D dam break and a 3D box run on every path this CPU
+//! can run, and every particle's position, velocity and density (matched by id) must equal
+//! the baseline path's as raw floats. The paths run and the ones this CPU lacks are printed
+//! (`--nocapture`); on a CPU with the baseline path only the test compares nothing and says
+//! so.
 
 use sphwave::Real;
 use sphwave::physics::{Artificial, Fourtakas, Tait};
 use sphwave::scene::Tank;
 use sphwave::solver::presets::DualSphysics;
-use sphwave::solver::{SolverBuilder, set_baseline_simd_only};
+use sphwave::solver::{SimdPath, SolverBuilder, set_simd_path, simd_path};
 
 fn run<T: Real, const D: usize>(
     inner: [f64; D],
@@ -45,25 +47,73 @@ fn run<T: Real, const D: usize>(
     out
 }
 
-fn compare<T: Real, const D: usize>(inner: [f64; D], fluid: [f64; D], dp: f64, steps: usize) {
-    set_baseline_simd_only(false);
-    let wide = run::<T, D>(inner, fluid, dp, steps);
-    set_baseline_simd_only(true);
+/// Runs the case on every available path; returns the paths compared with the baseline.
+fn compare<T: Real, const D: usize>(
+    inner: [f64; D],
+    fluid: [f64; D],
+    dp: f64,
+    steps: usize,
+) -> Vec<SimdPath> {
+    set_simd_path(Some(SimdPath::Baseline)).unwrap();
+    assert_eq!(simd_path(), SimdPath::Baseline);
     let base = run::<T, D>(inner, fluid, dp, steps);
-    set_baseline_simd_only(false);
-    let differing = wide.iter().zip(&base).filter(|(a, b)| a != b).count();
-    assert_eq!(
-        differing,
-        0,
-        "{differing} of {} particles differ between code paths",
-        wide.len()
-    );
+    let mut compared = Vec::new();
+    for path in SimdPath::available() {
+        if path == SimdPath::Baseline {
+            continue;
+        }
+        set_simd_path(Some(path)).unwrap();
+        assert_eq!(simd_path(), path);
+        let out = run::<T, D>(inner, fluid, dp, steps);
+        let differing = out.iter().zip(&base).filter(|(a, b)| a != b).count();
+        assert_eq!(
+            differing,
+            0,
+            "{differing} of {} particles differ between the {} and baseline paths",
+            out.len(),
+            path.name()
+        );
+        compared.push(path);
+    }
+    set_simd_path(None).unwrap();
+    compared
 }
 
 // One test function: the switch is process-wide, so the cases must not run concurrently.
 #[test]
 fn vector_paths_are_bitwise_identical() {
-    compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150);
-    compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150);
-    compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20);
+    let lacking: Vec<&str> = SimdPath::ALL
+        .iter()
+        .filter(|p| !p.is_available())
+        .map(|p| p.name())
+        .collect();
+    for (case, compared) in [
+        (
+            "2D f32",
+            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150),
+        ),
+        (
+            "2D f64",
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150),
+        ),
+        (
+            "3D f32",
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20),
+        ),
+    ] {
+        let names: Vec<&str> = compared.iter().map(|p| p.name()).collect();
+        println!(
+            "{case}: baseline compared with [{}]; this CPU lacks [{}]",
+            names.join(", "),
+            lacking.join(", ")
+        );
+        if compared.is_empty() {
+            println!("  (only the baseline path runs here: nothing to compare)");
+        }
+    }
+    // A path the CPU lacks is refused, naming the setting.
+    for p in SimdPath::ALL.iter().filter(|p| !p.is_available()) {
+        let e = set_simd_path(Some(*p)).unwrap_err().to_string();
+        assert!(e.contains("simd_path"), "{e}");
+    }
 }

@@ -340,57 +340,18 @@ fn scaled_condition(a: &[[f64; 4]; 4], n: usize, dp: f64) -> f64 {
 /// neighbours `nbrs` (see [`mdbc_correct`]): `(A, rhs, sum V W v, any neighbour inside)`.
 type GhostSums<const D: usize> = ([[f64; 4]; 4], [f64; 4], [f64; D], bool);
 
-/// [`ghost_sums_body`] on the widest vector unit the CPU offers (bitwise identical results on
-/// every path: the same operations in the same order, no fused multiply-adds).
-#[inline(always)]
-fn ghost_sums<T: Real, K: Kernel, const D: usize>(
-    kernel: &KernelContext<T, K, D>,
-    ghosts: &NeighbourList<T, D>,
-    xg: &[T; D],
-    nbrs: Neighbours<'_>,
-    rec: &[T],
-    rc2: T,
-) -> GhostSums<D> {
-    #[cfg(target_arch = "x86_64")]
-    if !super::interaction::baseline_simd_only() {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { ghost_sums_avx512(kernel, ghosts, xg, nbrs, rec, rc2) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { ghost_sums_avx2(kernel, ghosts, xg, nbrs, rec, rc2) };
-        }
-    }
-    ghost_sums_body(kernel, ghosts, xg, nbrs, rec, rc2)
-}
-
-/// [`ghost_sums_body`] compiled with AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn ghost_sums_avx512<T: Real, K: Kernel, const D: usize>(
-    kernel: &KernelContext<T, K, D>,
-    ghosts: &NeighbourList<T, D>,
-    xg: &[T; D],
-    nbrs: Neighbours<'_>,
-    rec: &[T],
-    rc2: T,
-) -> GhostSums<D> {
-    ghost_sums_body(kernel, ghosts, xg, nbrs, rec, rc2)
-}
-
-/// [`ghost_sums_body`] compiled with AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn ghost_sums_avx2<T: Real, K: Kernel, const D: usize>(
-    kernel: &KernelContext<T, K, D>,
-    ghosts: &NeighbourList<T, D>,
-    xg: &[T; D],
-    nbrs: Neighbours<'_>,
-    rec: &[T],
-    rc2: T,
-) -> GhostSums<D> {
-    ghost_sums_body(kernel, ghosts, xg, nbrs, rec, rc2)
+super::simd::simd_variants! {
+    /// [`ghost_sums_body`] on the vector path [`super::simd::selected`] returns (bitwise
+    /// identical results on every path: the same operations in the same order, no fused
+    /// multiply-adds).
+    fn ghost_sums<T: Real, K: Kernel; const D>(
+        kernel: &KernelContext<T, K, D>,
+        ghosts: &NeighbourList<T, D>,
+        xg: &[T; D],
+        nbrs: Neighbours<'_>,
+        rec: &[T],
+        rc2: T,
+    ) -> GhostSums<D> => ghost_sums_body;
 }
 
 #[inline(always)]

@@ -34,7 +34,7 @@
 //! zero separation and relative velocity, whose every term is exactly zero). Summation order
 //! is fixed by the list and the lane layout: results do not depend on the number of threads
 //! or the vector unit (the whole per-particle body is compiled for the baseline target,
-//! AVX2 and AVX-512F, chosen at run time).
+//! AVX2 and AVX-512F, chosen at run time: `solver/simd.rs`).
 
 // Index loops over the fixed dimension and lanes are the point here: they unroll.
 #![allow(clippy::needless_range_loop)]
@@ -58,22 +58,6 @@ const REC_MAX: usize = 10;
 /// Scalars per particle record in `D` dimensions (see [`pack_records`]).
 pub(crate) const fn record_len(d: usize) -> usize {
     2 * d + 4
-}
-
-/// When set, the pair loop uses the baseline code path even where AVX2/AVX-512 is available
-/// (see [`set_baseline_simd_only`]).
-static BASELINE_ONLY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-
-/// Forces the pair loop onto the baseline (non-AVX) code path, or lets it choose the widest
-/// vector unit again. For tests that check the code paths give bitwise identical results, and
-/// for timing comparisons; it affects every solver in the process.
-pub fn set_baseline_simd_only(on: bool) {
-    BASELINE_ONLY.store(on, std::sync::atomic::Ordering::Relaxed);
-}
-
-/// True when [`set_baseline_simd_only`] holds the pair loops on the baseline code path.
-pub(crate) fn baseline_simd_only() -> bool {
-    BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed)
 }
 
 /// Output buffers of one interaction pass.
@@ -214,49 +198,16 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
 /// The rates of particle `a`: (acceleration, density rate, time-step term, pair count).
 type ParticleRates<T, const D: usize> = ([T; D], T, T, u32);
 
-/// Evaluates the rates of particle `a` on the widest vector unit the CPU offers (the whole
-/// per-particle body is compiled three times: baseline, AVX2, AVX-512F; all give bitwise
-/// identical results: the same operations in the same order, no fused multiply-adds).
-#[inline(always)]
-fn particle<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
-    c: &Ctx<'_, T, K, V, F, D>,
-    batch: &mut Batch<T>,
-    a: usize,
-) -> ParticleRates<T, D> {
-    #[cfg(target_arch = "x86_64")]
-    if !BASELINE_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { particle_avx512(c, batch, a) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { particle_avx2(c, batch, a) };
-        }
-    }
-    particle_body(c, batch, a)
-}
-
-/// [`particle_body`] compiled with AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn particle_avx2<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
-    c: &Ctx<'_, T, K, V, F, D>,
-    batch: &mut Batch<T>,
-    a: usize,
-) -> ParticleRates<T, D> {
-    particle_body(c, batch, a)
-}
-
-/// [`particle_body`] compiled with AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn particle_avx512<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
-    c: &Ctx<'_, T, K, V, F, D>,
-    batch: &mut Batch<T>,
-    a: usize,
-) -> ParticleRates<T, D> {
-    particle_body(c, batch, a)
+super::simd::simd_variants! {
+    /// Evaluates the rates of particle `a` on the vector path [`super::simd::selected`]
+    /// returns (the whole per-particle body is compiled three times: baseline, AVX2,
+    /// AVX-512F; all give bitwise identical results: the same operations in the same order,
+    /// no fused multiply-adds).
+    fn particle<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion; const D>(
+        c: &Ctx<'_, T, K, V, F, D>,
+        batch: &mut Batch<T>,
+        a: usize,
+    ) -> ParticleRates<T, D> => particle_body;
 }
 
 /// The per-particle body: the candidates' records copied into the batch chunk by chunk, the

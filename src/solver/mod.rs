@@ -23,11 +23,10 @@ mod builder;
 mod damping;
 mod error;
 mod interaction;
-
-pub use interaction::set_baseline_simd_only;
 mod motion;
 pub mod presets;
 mod shifting;
+mod simd;
 mod stats;
 
 pub use boundary::{
@@ -38,6 +37,7 @@ pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
 pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
+pub use simd::{SimdPath, set_baseline_simd_only, set_simd_path, simd_path};
 pub use stats::{PhaseTimes, RunStats};
 
 use crate::dim::Vector;
