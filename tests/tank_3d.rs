@@ -1,11 +1,13 @@
-//! 3D smoke test of the wave tank: the same builder and solver code as in 2D, as a narrow
-//! flume periodic across (11 particles, three kernel supports, the neighbour grid's minimum),
-//! coarse (T = 0.6 s in 0.16 m, H = 4 cm, dp = 0.02 m: H/dp = 2, 26 particles per
+//! 3D check of the wave tank (slow tier): the same builder and solver code as in 2D, as a
+//! narrow flume periodic across (11 particles, three kernel supports, the neighbour grid's
+//! minimum), coarse (T = 0.6 s in 0.16 m, H = 4 cm, dp = 0.02 m: H/dp = 2, 26 particles per
 //! wavelength; coefh 1.0, coefsound 10), piston, damping from 1.75 to 2.5 wavelengths, 8
 //! periods, in f32 (3D costs about 50 times a 2D tank of the same length: eleven particles
-//! across, 4.5 times the neighbours): the first harmonic at 1.5 wavelengths is within 15 % of
-//! the Biesel/Airy target. Measured at dp = 0.025 m (21 particles per wavelength, 6 across the
-//! depth) it was 0.76: too coarse for the 15 % bound.
+//! across, 4.5 times the neighbours). Asserted: the first harmonic's height and phase at 1.5
+//! wavelengths, as measured with a margin (stated at the assertions). At dp = 0.025 m (21
+//! particles per wavelength, 6 across the depth) the height was 0.76 of the target.
+//!
+//! `cargo test --release --test tank_3d -- --ignored --nocapture`.
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
@@ -15,7 +17,8 @@ use sphwave::solver::Solver;
 use sphwave::tank::{Sides, WaveTank, regular_report};
 
 #[test]
-fn narrow_3d_flume_first_harmonic_within_15_percent() {
+#[ignore = "slow: 8 periods of a 3D flume, about 3 min on 2 cores"]
+fn narrow_3d_flume_first_harmonic_height_and_phase() {
     let (period, periods) = (0.6, 8.0);
     let tank = WaveTank::<3>::regular(0.04, period)
         .unwrap()
@@ -78,9 +81,19 @@ fn narrow_3d_flume_first_harmonic_within_15_percent() {
             r.x_over_lambda, r.amp_ratio, r.phase_error
         );
     }
+    // Measured 0.8680 of the Biesel/Airy target (0.8727 at one wavelength). The run is f32 and
+    // sensitive to its round-off: the fluid positions perturbed by +-1e-7 m (about one f32
+    // rounding) give 0.8628 (-0.0052). One perturbed run samples that spread once: margin
+    // 0.021, four times its change, so [0.847, 0.889].
     assert!(
-        (rep[1].amp_ratio - 1.0).abs() < 0.15,
-        "3D height at 1.5 wavelengths: {:.3} of the target",
+        (rep[1].amp_ratio - 0.8680).abs() < 0.021,
+        "3D height at 1.5 wavelengths: {:.4} of the target",
         rep[1].amp_ratio
+    );
+    // Measured -0.176 rad (perturbed: -0.186); margin 0.04 rad, four times the change.
+    assert!(
+        (rep[1].phase_error + 0.176).abs() < 0.04,
+        "3D phase error at 1.5 wavelengths: {:.4} rad",
+        rep[1].phase_error
     );
 }
