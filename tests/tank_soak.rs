@@ -1,0 +1,156 @@
+//! Soak test (slow tier): 10^5 steps of still water in the default tank, the scene of
+//! `cases/default.toml` (2D, 0.3 m deep, dp = 0.02 m, coefh 1.3, coefsound 10, damping from 2 to
+//! 3 wavelengths with beta 10, mDBC with the wall velocity; Wendland C2, artificial viscosity
+//! 0.01, Fourtakas 0.1, Symplectic, CFL 0.2, f64) with the paddle held still: a long run must
+//! not wake the water up, lose mass or move the level. Asserted over the whole run (sampled
+//! every 1000 steps): the fluid mass exactly its initial value (particle masses are constant in
+//! WCSPH, so the sum is bitwise unchanged), the largest fluid speed below 1e-3 sqrt(g d), the
+//! level at every gauge within 0.1 dp of its reading at t = 0. The measured values are stated
+//! at the assertions: the mass holds; the speed and the level do not (today this test fails).
+//!
+//! `cargo test --release --test tank_soak -- --ignored --nocapture` (10^5 steps, 42.8 s of
+//! simulated time: about 4 min of CPU, 2 min on two idle cores).
+
+use sphwave::integrator::Symplectic;
+use sphwave::kernel::WendlandC2;
+use sphwave::physics::{Artificial, Fourtakas};
+use sphwave::probe::GaugeRecorder;
+use sphwave::solver::Solver;
+use sphwave::tank::{Drive, WaveTank};
+use sphwave::wave::MotionSeries;
+
+type Default2d = Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>;
+
+const STEPS: u64 = 100_000;
+/// Steps between gauge and speed samples.
+const EVERY: u64 = 1_000;
+
+/// The fluid's total mass.
+fn fluid_mass(s: &Default2d) -> f64 {
+    let p = s.particles();
+    (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.mass[i])
+        .sum()
+}
+
+/// The largest fluid speed (m/s).
+fn max_speed(s: &Default2d) -> f64 {
+    let p = s.particles();
+    (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.vel[i].norm())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+#[ignore = "slow: 10^5 steps of the default tank"]
+fn still_water_in_the_default_tank_for_1e5_steps() {
+    // The default case with its paddle signal replaced by a displacement of zero throughout.
+    let still = MotionSeries::new(vec![0.0, 1e4], vec![0.0, 0.0]).unwrap();
+    let mut scene = WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefh(1.3)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(2.0, 3.0, 10.0)
+        .unwrap()
+        .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
+        .unwrap()
+        .drive(Drive::Series(still))
+        .build::<f64>()
+        .unwrap();
+    let (dp, depth) = (scene.dp, scene.depth);
+    let mut s: Default2d = scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .cfl(0.2)
+        .build()
+        .unwrap();
+    // The same tank as the command builds from cases/default.toml (its size estimate counts
+    // the particles of the layout and takes dt = CFL h / c0).
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sphwave"))
+        .args(["validate", "--json"])
+        .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/default.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let est = String::from_utf8(o.stdout).unwrap();
+    let want = format!("\"particles\":{},", s.particles().len());
+    assert!(est.contains(&want), "{want} in {est}");
+    let want = format!("\"fluid_particles\":{},", s.particles().fluid_count());
+    assert!(est.contains(&want), "{want} in {est}");
+
+    let scale = (scene.g * depth).sqrt();
+    let mass0 = fluid_mass(&s);
+    let fluid0 = s.particles().fluid_count();
+    let mut rec = GaugeRecorder::<f64, 2>::new(1.0, depth).unwrap();
+    for (i, g) in scene.gauges.iter().enumerate() {
+        rec.add_surface(format!("g{i}"), g.clone());
+    }
+    rec.sample(&s);
+    let mut vmax: f64 = 0.0;
+    let mut mass_exact = true;
+    for k in 1..=STEPS {
+        s.step().unwrap();
+        if k % EVERY == 0 {
+            rec.sample(&s);
+            vmax = vmax.max(max_speed(&s));
+            mass_exact &= fluid_mass(&s) == mass0;
+        }
+    }
+    let n = scene.gauges.len();
+    let drift: Vec<f64> = (0..n)
+        .map(|i| {
+            let c = rec.column(i).unwrap();
+            c.iter().fold(0.0f64, |m, &e| m.max((e - c[0]).abs())) / dp
+        })
+        .collect();
+    let last: Vec<f64> = (0..n)
+        .map(|i| rec.column(i).unwrap().last().unwrap() / dp)
+        .collect();
+    let worst = drift.iter().copied().fold(0.0, f64::max);
+    let st = s.stats();
+    println!(
+        "soak: {} particles ({fluid0} fluid), {} steps to t = {:.2} s (dt {:.3e}..{:.3e} s), \
+         wall {:.0} s; max fluid speed {:.3e} m/s = {:.3e} sqrt(g d); level drift per gauge \
+         {drift:.4?} dp, last reading {last:.4?} dp; fluid mass {} (initial {mass0})",
+        s.particles().len(),
+        st.steps,
+        s.time(),
+        st.dt_min,
+        st.dt_max,
+        st.wall_s,
+        vmax,
+        vmax / scale,
+        fluid_mass(&s),
+    );
+    // Measured: the fluid mass bitwise equal to its initial value at every sample, the fluid
+    // count unchanged. Exact by construction of the method (no particle is created or removed,
+    // masses are constant), so no margin.
+    assert!(mass_exact && fluid_mass(&s) == mass0);
+    assert_eq!(s.particles().fluid_count(), fluid0);
+    // The targets, asserted as they are and not met by the solver today. Measured: the largest
+    // fluid speed over the samples 5.2e-2 m/s = 3.1e-2 sqrt(g d) (sampled every 2000 steps it
+    // stays between 1.6e-3 and 1.3e-2 sqrt(g d) all run long, at scattered single particles,
+    // without decaying), against 1e-3 sqrt(g d); the level read by every gauge rises by
+    // 0.0077 dp per second of simulated time, to 0.32 dp at t = 42.8 s, against 0.1 dp. The
+    // rise is not a change of the fluid's volume (the sum of m/rho falls by 0.014 % in 10 s,
+    // -0.002 dp of level) but of the particle arrangement at the surface that the kernel-sum
+    // gauge reads.
+    let speed_ok = vmax < 1e-3 * scale;
+    let level_ok = worst < 0.1;
+    assert!(
+        speed_ok && level_ok,
+        "max fluid speed {vmax:.3e} m/s = {:.3e} sqrt(g d) (target below 1e-3); level drift \
+         {worst:.4} dp (target below 0.1 dp)",
+        vmax / scale
+    );
+}
