@@ -1,0 +1,232 @@
+//! Particle shifting in the default wave tank (H 0.04 m, T 0.8 s, depth 0.3 m, dp 0.02 m,
+//! coefh 1.3, coefsound 10, artificial viscosity 0.01, Fourtakas 0.1, Symplectic, mDBC with
+//! the wall velocity, damping from 2 to 3 wavelengths), 8 periods, three runs: no shifting,
+//! shifting with the `div r` scaling at the surface ([`SurfaceTreatment::Scaled`]), and with
+//! the normal component removed near the surface ([`SurfaceTreatment::Tangential`]; Lind et
+//! al. 2012, section 3.2; module docs of `sphwave::solver::shifting`).
+//!
+//! Measured: the first-harmonic height at each gauge over the last 3 periods (the default
+//! case's analysis window), and the particle disorder at the end, over the fluid particles
+//! whose kernel sum `S_a = sum_b V_b W_ab` (all particles, self included) exceeds 0.95 (the
+//! interior; DualSPHysics's threshold for its interior pressure gradient): the rms of
+//! `h |grad C_a|`, `grad C_a = sum_b V_b grad W_ab` (zero for an ordered, uniform
+//! arrangement; the quantity shifting drives down, Lind et al. 2012), the standard deviation
+//! of `S_a`, and the 1st percentile of the nearest-neighbour distance over dp (how close the
+//! closest pairs come).
+//!
+//! Slow tier: three runs of about 15k steps of 2,984 particles.
+
+use sphwave::integrator::Symplectic;
+use sphwave::kernel::{KernelContext, WendlandC2};
+use sphwave::physics::{Artificial, Fourtakas};
+use sphwave::probe::GaugeRecorder;
+use sphwave::solver::{Shifting, Solver, SurfaceTreatment};
+use sphwave::tank::{HarmonicReport, WaveTank, regular_report};
+
+type Tank2 = Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>;
+
+/// The heights over the target at the gauges, and the disorder of the interior fluid.
+struct Outcome {
+    rep: Vec<HarmonicReport>,
+    /// rms of h |grad C|.
+    grad_c: f64,
+    /// Standard deviation of the kernel sum.
+    sum_sd: f64,
+    /// 1st percentile of the nearest-neighbour distance over dp.
+    p01: f64,
+    /// Interior particles measured.
+    n: usize,
+}
+
+fn run(shifting: Option<SurfaceTreatment>) -> Outcome {
+    let periods = 8.0;
+    let tank = WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefh(1.3)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(2.0, 3.0, 10.0)
+        .unwrap()
+        .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
+        .unwrap();
+    let period = tank.period();
+    let mut scene = tank
+        .duration(periods * period + 1.0)
+        .unwrap()
+        .build()
+        .unwrap();
+    let dp = scene.dp;
+    let mut b = scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap());
+    if let Some(t) = shifting {
+        b = b.shifting(scene.shifting().unwrap().with_surface(t));
+    }
+    let mut s: Tank2 = b.build().unwrap();
+    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth).unwrap();
+    for (i, g) in scene.gauges.iter().enumerate() {
+        rec.add_surface(format!("g{i}"), g.clone());
+    }
+    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))
+        .unwrap();
+    let cols: Vec<&[f64]> = (0..scene.gauges.len())
+        .map(|i| rec.column(i).unwrap())
+        .collect();
+    let rep = regular_report(
+        &scene.wave,
+        scene.height,
+        scene.paddle.x_target(),
+        &scene.gauge_x,
+        &cols,
+        rec.interval(),
+        0.0,
+        3.0,
+    )
+    .unwrap();
+    // Disorder of the interior fluid, by brute force over all particles.
+    let p = s.particles();
+    let h = scene.h;
+    let kernel = KernelContext::<f64, WendlandC2, 2>::new(h).unwrap();
+    let rc = kernel.support_radius();
+    let (mut g2, mut sums, mut nn) = (0.0, Vec::new(), Vec::new());
+    for a in (0..p.len()).filter(|&a| p.kind[a].is_fluid()) {
+        let (mut sum, mut g, mut dmin) = (0.0, [0.0f64; 2], f64::INFINITY);
+        for b in 0..p.len() {
+            let r = p.pos[a] - p.pos[b];
+            let d = r.norm();
+            if d >= rc {
+                continue;
+            }
+            let v = p.mass[b] / p.rho[b];
+            sum += v * kernel.w(d);
+            if b != a {
+                let f = v * kernel.grad_factor(d);
+                g[0] += f * r[0];
+                g[1] += f * r[1];
+                dmin = dmin.min(d);
+            }
+        }
+        if sum > 0.95 {
+            g2 += h * h * (g[0] * g[0] + g[1] * g[1]);
+            sums.push(sum);
+            nn.push(dmin / dp);
+        }
+    }
+    let n = sums.len();
+    let grad_c = (g2 / n as f64).sqrt();
+    let mean = sums.iter().sum::<f64>() / n as f64;
+    let sum_sd = (sums.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64).sqrt();
+    nn.sort_by(f64::total_cmp);
+    let p01 = nn[n / 100];
+    println!(
+        "shifting {shifting:?}: {} steps, {:.1} s; {n} interior particles: rms h|grad C| \
+         {grad_c:.4}, kernel-sum sd {sum_sd:.4}, nearest neighbour 1st percentile {p01:.4} dp",
+        s.stats().steps,
+        s.stats().wall_s
+    );
+    for r in &rep {
+        println!(
+            "  x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad",
+            r.x_over_lambda, r.amp_ratio, r.phase_error
+        );
+    }
+    Outcome {
+        rep,
+        grad_c,
+        sum_sd,
+        p01,
+        n,
+    }
+}
+
+#[test]
+#[ignore = "slow: three 8-period runs of the default tank (run with --ignored)"]
+fn tangential_shifting_keeps_the_wave_height() {
+    let off = run(None);
+    let scaled = run(Some(SurfaceTreatment::Scaled));
+    let tangential = run(Some(SurfaceTreatment::Tangential));
+    let mean = |o: &Outcome| o.rep.iter().map(|r| r.amp_ratio).sum::<f64>() / o.rep.len() as f64;
+    for (name, o) in [
+        ("off", &off),
+        ("scaled", &scaled),
+        ("tangential", &tangential),
+    ] {
+        println!(
+            "{name}: mean height ratio over the gauges {:.4}; {} interior particles: rms h|grad C| \
+             {:.4}, kernel-sum sd {:.4}, nearest-neighbour 1st percentile {:.4} dp",
+            mean(o),
+            o.n,
+            o.grad_c,
+            o.sum_sd,
+            o.p01
+        );
+    }
+    // Measured (heights at 0.5, 1, 1.25, 1.5, 1.75 wavelengths; disorder as in the module
+    // docs):
+    //   off        0.940 0.881 0.874 0.874 0.831, mean 0.880; grad C 0.0145, S sd 0.0052,
+    //              nearest 0.871 dp
+    //   scaled     0.908 0.824 0.764 0.754 0.753, mean 0.801; 0.0117, 0.0071, 0.795 dp
+    //   tangential 0.931 0.873 0.873 0.861 0.836, mean 0.875; 0.0314, 0.0065, 0.843 dp
+    // The tangential treatment keeps the wave: its mean height over the gauges is 0.994 of
+    // the unshifted run's (the requirement asserted: at least 0.99; gauge by gauge -1.0 % to
+    // +0.6 %, -1.5 % at 1.5 wavelengths), where the scaled one loses 9 %.
+    let keep = mean(&tangential) / mean(&off);
+    assert!(keep >= 0.99, "tangential / unshifted mean height {keep:.4}");
+    let at = |o: &Outcome, x: f64| {
+        o.rep
+            .iter()
+            .find(|r| (r.x_over_lambda - x).abs() < 1e-9)
+            .unwrap()
+            .amp_ratio
+    };
+    // At 1.5 wavelengths 0.861 against 0.754: measured gain 0.107; asserted above 0.077 (a
+    // margin of 0.03, the size of a gauge's scatter between runs of a 3-period window).
+    let gain = at(&tangential, 1.5) - at(&scaled, 1.5);
+    assert!(
+        gain > 0.077,
+        "tangential - scaled at 1.5 wavelengths {gain:.4}"
+    );
+    // Against the scaled treatment its particles are more orderly by two of the three
+    // measures (kernel-sum spread 0.0065 against 0.0071, closest pairs 0.843 dp against 0.795
+    // dp), and not against no shifting at all (0.0052, 0.871 dp), nor by |grad C|, whose
+    // normal part it leaves alone near the surface (0.0314 against 0.0117 and 0.0145): stated
+    // here, not claimed. Asserted: the two orderings measured, with no margin beyond the
+    // measured gaps (8 % and 0.048 dp), since the runs are deterministic.
+    assert!(
+        tangential.sum_sd < scaled.sum_sd,
+        "kernel-sum sd {:.4} vs {:.4}",
+        tangential.sum_sd,
+        scaled.sum_sd
+    );
+    assert!(
+        tangential.p01 > scaled.p01,
+        "closest pairs {:.4} vs {:.4} dp",
+        tangential.p01,
+        scaled.p01
+    );
+}
+
+#[test]
+fn surface_treatment_is_kept_by_the_other_options() {
+    let s = Shifting::new(0.02)
+        .unwrap()
+        .with_surface(SurfaceTreatment::Tangential)
+        .with_coefficient(3.0)
+        .unwrap()
+        .with_threshold(1.4)
+        .unwrap()
+        .with_max_shift(0.001)
+        .unwrap();
+    assert_eq!(s.surface(), SurfaceTreatment::Tangential);
+    assert_eq!(
+        Shifting::new(0.02).unwrap().surface(),
+        SurfaceTreatment::Scaled
+    );
+}
