@@ -467,56 +467,6 @@ fn calibrate_on_the_surrogate_flume_converges_and_writes_its_history() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn calibrate_on_the_sph_flume_runs_the_tank_and_reports() {
-    let dir = tmp("calibrate-sph");
-    let text = r#"
-name = "cal_sph"
-end_time = 1.6
-[tank]
-depth = 0.3
-[tank.absorber]
-kind = "damping"
-start_over_lambda = 2.0
-end_over_lambda = 3.0
-beta = 10.0
-[wave]
-kind = "regular"
-height = 0.04
-period = 0.8
-[calibration]
-control_x = 0.5
-max_iterations = 2
-tolerance = 0.5
-[numerics]
-viscosity = "artificial"
-dp = 0.03
-coefsound = 10.0
-boundary = "dbc"
-[gauges]
-x_over_lambda = [0.5]
-"#;
-    let case = write_case(&dir, text);
-    let out = dir.join("out");
-    let o = sphwave(&[
-        "calibrate",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
-    // Converged (0) or not within two runs (1): either way one JSON summary and the history.
-    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON document");
-    assert_eq!(v["flume"], "sph");
-    let n = v["iterations"].as_u64().unwrap();
-    assert!((1..=2).contains(&n), "{v}");
-    assert_eq!(v["amplitude_errors"].as_array().unwrap().len() as u64, n);
-    let errors = std::fs::read_to_string(out.join("calibration/errors.csv")).unwrap();
-    assert_eq!(errors.lines().count() as u64, n + 1, "{errors}");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
 /// Every path under `dir` (files and folders), recursively.
 fn tree(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();

@@ -1,5 +1,6 @@
 //! `numerics.precision` of the `sphwave` command: validation, and short runs and a study in
-//! f32 and f64 writing the same outputs.
+//! f32 and f64 writing the same outputs; the calibration on the SPH flume in each (the f64 one
+//! the command's test of `calibrate` on the SPH flume).
 
 #![cfg(feature = "cli")]
 
@@ -224,7 +225,9 @@ fn study_varies_the_precision() {
 fn calibrate_on_the_sph_flume_runs_in_either_precision() {
     let dir = tmp("calibrate");
     let mut first = Vec::new();
-    for prec in ["f32", "f64"] {
+    // The f64 run also stands for the command's SPH-flume calibration in general (its first
+    // iteration is the same tank run as f32's): two iterations, the history checked.
+    for (prec, iterations) in [("f32", 1), ("f64", 2)] {
         let text = format!(
             r#"
 name = "cal_{prec}"
@@ -242,7 +245,7 @@ height = 0.04
 period = 0.8
 [calibration]
 control_x = 0.5
-max_iterations = 1
+max_iterations = {iterations}
 tolerance = 0.5
 [numerics]
 viscosity = "artificial"
@@ -270,8 +273,13 @@ x_over_lambda = [0.5]
         );
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON document");
         assert_eq!(v["precision"], prec, "{v}");
-        assert_eq!(v["iterations"], 1, "{v}");
+        assert_eq!(v["flume"], "sph", "{v}");
+        // Converged (0) or not within the runs allowed (1): either way the history.
+        let n = v["iterations"].as_u64().unwrap();
+        assert!((1..=iterations).contains(&n), "{v}");
+        assert_eq!(v["amplitude_errors"].as_array().unwrap().len() as u64, n);
         let errors = std::fs::read_to_string(out.join("calibration/errors.csv")).unwrap();
+        assert_eq!(errors.lines().count() as u64, n + 1, "{errors}");
         first.push((
             errors.lines().next().unwrap_or_default().to_string(),
             v["amplitude_errors"][0].as_f64().unwrap(),
