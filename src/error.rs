@@ -7,7 +7,7 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A numerical parameter outside its allowed range (or not finite).
-    #[error("{field} = {value}: must be {allowed}")]
+    #[error("{field} = {}: must be {allowed}", Num(*value))]
     OutOfRange {
         /// The parameter's name (or path, e.g. `numerics.coefh`).
         field: String,
@@ -32,6 +32,23 @@ pub enum ConfigError {
         /// What is wrong with it.
         reason: String,
     },
+}
+
+/// A value as a user writes it: plain decimals between `1e-5` and `1e16` in magnitude (and
+/// zero), scientific notation outside (`1e300`, not its 301 digits), `NaN` and `inf` as Rust
+/// prints them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
 }
 
 impl ConfigError {
@@ -81,5 +98,10 @@ mod tests {
         assert_eq!(require_in("cfl", 0.2, 0.0, 1.0), Ok(0.2));
         let e = require_in("cfl", 2.0, 0.0, 1.0).unwrap_err();
         assert_eq!(e.to_string(), "cfl = 2: must be in [0, 1]");
+        let e = require_positive("dp", -1e300).unwrap_err();
+        assert_eq!(e.to_string(), "dp = -1e300: must be finite and > 0");
+        assert_eq!(Num(1e-9).to_string(), "1e-9");
+        assert_eq!(Num(0.015).to_string(), "0.015");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
     }
 }

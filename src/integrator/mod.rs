@@ -12,6 +12,21 @@ use crate::particles::ParticleKind;
 use crate::real::Real;
 use crate::solver::SimulationError;
 
+/// The CFL number of the time step when none is given (Nunziata 2025, Table 4.2).
+pub const DEFAULT_CFL: f64 = 0.2;
+
+/// Checks a CFL number: in (0, 1].
+///
+/// # Errors
+/// [`ConfigError`](crate::ConfigError) naming `cfl`.
+pub fn check_cfl(cfl: f64) -> Result<f64, crate::ConfigError> {
+    if cfl.is_finite() && cfl > 0.0 && cfl <= 1.0 {
+        Ok(cfl)
+    } else {
+        Err(crate::ConfigError::out_of_range("cfl", cfl, "in (0, 1]"))
+    }
+}
+
 /// Mutable access to the state an integrator updates, and the rates of the last interaction.
 pub struct StepView<'a, T: Real, const D: usize> {
     /// Positions (m).

@@ -92,6 +92,11 @@ impl DensityDiffusion for MolteniColagrossi {
 /// Largest `|eps| = rho0 g |z_ab| / B` the hydrostatic series of [`Fourtakas`] accepts.
 pub const FOURTAKAS_MAX_EPS: f64 = 0.05;
 
+/// The field that [`Fourtakas`]'s check names when `eps = rho0 g (2h) / B` exceeds
+/// [`FOURTAKAS_MAX_EPS`] (the error's value is `eps`; since `B = rho0 c0^2 / gamma`, `eps`
+/// falls as `1 / c0^2`).
+pub const FOURTAKAS_EPS_FIELD: &str = "diffusion (Fourtakas): rho0 g (2h) / B";
+
 /// `(1 + eps)^(1/gamma) - 1` by its binomial series to `eps^5`, for `|eps| <=`
 /// [`FOURTAKAS_MAX_EPS`]. A weakly compressible fluid has `eps = rho0 g z_ab / B ~ 1e-3` at
 /// `|z_ab| <= 2h`; the truncation error (the `eps^6` term, coefficient 0.017 for gamma = 7) is
@@ -112,14 +117,15 @@ impl DensityDiffusion for Fourtakas {
     const NAME: &'static str = "Fourtakas";
     fn validate(&self, env: &PairEnv<f64>, support: f64) -> Result<(), ConfigError> {
         let eps = env.hydro_coef * support;
-        if eps > FOURTAKAS_MAX_EPS {
-            return Err(ConfigError::Invalid {
-                field: "diffusion (Fourtakas)".into(),
-                reason: format!(
-                    "rho0 g (2h) / B = {eps:.3e} exceeds {FOURTAKAS_MAX_EPS}: the fluid is too \
-                     compressible for this hydrostatic correction (raise c0, e.g. coefsound)"
+        if eps.is_nan() || eps > FOURTAKAS_MAX_EPS {
+            return Err(ConfigError::out_of_range(
+                FOURTAKAS_EPS_FIELD,
+                eps,
+                format!(
+                    "<= {FOURTAKAS_MAX_EPS}: the fluid is too compressible for this hydrostatic \
+                     correction (raise c0, e.g. coefsound)"
                 ),
-            });
+            ));
         }
         Ok(())
     }

@@ -11,7 +11,8 @@ mod pair;
 mod viscosity;
 
 pub use diffusion::{
-    DensityDiffusion, FOURTAKAS_MAX_EPS, Fourtakas, MolteniColagrossi, NoDiffusion,
+    DensityDiffusion, FOURTAKAS_EPS_FIELD, FOURTAKAS_MAX_EPS, Fourtakas, MolteniColagrossi,
+    NoDiffusion,
 };
 pub use eos::Tait;
 pub use pair::{Pair, PairEnv};

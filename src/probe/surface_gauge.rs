@@ -27,6 +27,22 @@ impl<const D: usize> SurfaceGauge<D> {
         if D == 2 { 0.4 } else { 0.5 }
     }
 
+    /// Checks a kernel-sum threshold: in (0, 1).
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `gauge.threshold`.
+    pub fn check_threshold(threshold: f64) -> Result<f64, ConfigError> {
+        if threshold > 0.0 && threshold < 1.0 {
+            Ok(threshold)
+        } else {
+            Err(ConfigError::out_of_range(
+                "gauge.threshold",
+                threshold,
+                "in (0, 1)",
+            ))
+        }
+    }
+
     /// A gauge at horizontal position `horizontal` (m; the last component is ignored), searching
     /// `[z_min, z_max]` (m) in steps `dz` (m; `dp/2` is a good choice) for the crossing of
     /// `threshold` (in (0, 1)).
@@ -54,13 +70,7 @@ impl<const D: usize> SurfaceGauge<D> {
                 format!("finite and > z_min = {z_min}"),
             ));
         }
-        if !(threshold > 0.0 && threshold < 1.0) {
-            return Err(ConfigError::out_of_range(
-                "gauge.threshold",
-                threshold,
-                "in (0, 1)",
-            ));
-        }
+        Self::check_threshold(threshold)?;
         Ok(Self {
             horizontal,
             z_min,

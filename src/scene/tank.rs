@@ -133,16 +133,7 @@ impl<const D: usize> Tank<D> {
             );
         }
         // Boundary: lattice sites of the box extended by the wall thickness, outside the inner box.
-        let mut lo = [0.0; D];
-        let mut hi = self.inner;
-        for k in 0..D {
-            if !self.periodic[k] {
-                lo[k] = -nl * dp;
-                if k + 1 < D {
-                    hi[k] = self.inner[k] + nl * dp;
-                }
-            }
-        }
+        let (lo, hi) = self.walled_box();
         for x in lattice::regular::<T, D>(lo, hi, dp)? {
             let c: [f64; D] = std::array::from_fn(|k| x[k].to_f64_lossless());
             let inside = (0..D).all(|k| c[k] > 0.0 && c[k] < self.inner[k]);
@@ -160,8 +151,33 @@ impl<const D: usize> Tank<D> {
             );
         }
         super::assign_normals(&mut p, &self.interface(), nl * dp);
-        let margin = 2.0 * dp;
-        let axes = std::array::from_fn(|k| {
+        Ok((p, self.domain()))
+    }
+
+    /// The box of the walls' lattice: the inner box grown by the wall thickness, except across
+    /// periodic axes and at the top.
+    fn walled_box(&self) -> ([f64; D], [f64; D]) {
+        let wall = self.layers as f64 * self.dp;
+        let mut lo = [0.0; D];
+        let mut hi = self.inner;
+        for k in 0..D {
+            if !self.periodic[k] {
+                lo[k] = -wall;
+                if k + 1 < D {
+                    hi[k] = self.inner[k] + wall;
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The domain (axes for the solver) of [`Tank::build`], without building the particles:
+    /// the walls plus `2 dp`, periodic axes over the inner box, the headroom above the walls.
+    pub fn domain(&self) -> [Axis<f64>; D] {
+        let (lo, hi) = self.walled_box();
+        let margin = 2.0 * self.dp;
+        let depth = self.fluid[D - 1];
+        std::array::from_fn(|k| {
             if self.periodic[k] {
                 Axis::Periodic {
                     lo: 0.0,
@@ -178,7 +194,6 @@ impl<const D: usize> Tank<D> {
                     hi: self.inner[k].max(depth) + self.headroom,
                 }
             }
-        });
-        Ok((p, axes))
+        })
     }
 }

@@ -76,7 +76,7 @@ impl<
             visc: V::default(),
             diff: F::default(),
             integrator: I::default(),
-            cfl: 0.2,
+            cfl: crate::integrator::DEFAULT_CFL,
             dt_min: 0.0,
             density_band: (700.0, 1300.0),
             motions: Vec::new(),
@@ -166,13 +166,20 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self
     }
 
-    /// Validates and builds the solver.
-    pub fn build(self) -> Result<Solver<D, K, V, I, F, T>, ConfigError> {
+    /// Every check of [`SolverBuilder::build`] that does not read the particles: the smoothing
+    /// length and kernel, CFL, `dt_min`, skin, density band, gravity, the cell grid over the
+    /// domain (a periodic axis must be at least three search radii long), the density
+    /// diffusion against the equation of state and the shifting options. Passing it, `build`
+    /// can fail only on the particles themselves (none, a mass, density or position out of
+    /// range, a motion index, mDBC without normals), so a configuration too large to build can
+    /// be checked on a builder without particles.
+    ///
+    /// # Errors
+    /// The [`ConfigError`] that `build` would return, naming the field.
+    pub fn check(&self) -> Result<(), ConfigError> {
         require_positive("h", self.h)?;
         let kernel = KernelContext::<T, K, D>::new(T::lit(self.h))?;
-        if !(self.cfl.is_finite() && self.cfl > 0.0 && self.cfl <= 1.0) {
-            return Err(ConfigError::out_of_range("cfl", self.cfl, "in (0, 1]"));
-        }
+        crate::integrator::check_cfl(self.cfl)?;
         require_in("dt_min", self.dt_min, 0.0, f64::MAX)?;
         require_in("neighbour_skin", self.skin, 0.0, 1.0)?;
         let (lo, hi) = self.density_band;
@@ -192,6 +199,61 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 ));
             }
         }
+        let (domain, rl) = self.grid(&kernel);
+        CellList::new(domain, rl)?;
+        self.diff.validate(&self.env64(), K::SUPPORT * self.h)?;
+        if let Some(s) = &self.shifting {
+            s.validate(D)?;
+        }
+        Ok(())
+    }
+
+    /// The domain in `T` and the neighbour-list radius: support plus skin, no more than a
+    /// third of a periodic axis (the cell grid needs three cells of one radius along it).
+    fn grid(&self, kernel: &KernelContext<T, K, D>) -> ([Axis<T>; D], T) {
+        let domain: [Axis<T>; D] = std::array::from_fn(|k| match self.domain[k] {
+            Axis::Bounded { lo, hi } => Axis::Bounded {
+                lo: T::lit(lo),
+                hi: T::lit(hi),
+            },
+            Axis::Periodic { lo, hi } => Axis::Periodic {
+                lo: T::lit(lo),
+                hi: T::lit(hi),
+            },
+        });
+        let rc = kernel.support_radius();
+        let mut rl = rc.to_f64_lossless() * (1.0 + self.skin);
+        for ax in &domain {
+            if let Axis::Periodic { lo, hi } = *ax {
+                rl = rl.min((hi - lo).to_f64_lossless() / 3.0 * (1.0 - 1e-9));
+            }
+        }
+        (domain, T::lit(rl).max(rc))
+    }
+
+    /// The pair constants in f64 (for the checks of the density diffusion).
+    fn env64(&self) -> PairEnv<f64> {
+        let g_abs = self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let rho0 = self.eos.rho0();
+        PairEnv::<f64> {
+            h: self.h,
+            eta2: 0.01 * self.h * self.h,
+            c0: self.eos.c0(),
+            rho0,
+            b: self.eos.b(),
+            gamma: self.eos.gamma(),
+            inv_gamma: 1.0 / self.eos.gamma(),
+            g: g_abs,
+            hydro_coef: rho0 * g_abs / self.eos.b(),
+        }
+    }
+
+    /// Validates and builds the solver ([`SolverBuilder::check`], then the particles).
+    pub fn build(self) -> Result<Solver<D, K, V, I, F, T>, ConfigError> {
+        self.check()?;
+        let kernel = KernelContext::<T, K, D>::new(T::lit(self.h))?;
+        let (lo, hi) = self.density_band;
+        let rho0 = self.eos.rho0();
         let n = self.particles.len();
         if n == 0 {
             return Err(ConfigError::Invalid {
@@ -252,26 +314,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                     .into(),
             });
         }
-        let domain: [Axis<T>; D] = std::array::from_fn(|k| match self.domain[k] {
-            Axis::Bounded { lo, hi } => Axis::Bounded {
-                lo: T::lit(lo),
-                hi: T::lit(hi),
-            },
-            Axis::Periodic { lo, hi } => Axis::Periodic {
-                lo: T::lit(lo),
-                hi: T::lit(hi),
-            },
-        });
-        // The list radius: support plus skin, no more than a third of a periodic axis (the
-        // cell grid needs three cells of one radius along it).
+        let (domain, rl) = self.grid(&kernel);
         let rc = kernel.support_radius();
-        let mut rl = rc.to_f64_lossless() * (1.0 + self.skin);
-        for ax in &domain {
-            if let Axis::Periodic { lo, hi } = *ax {
-                rl = rl.min((hi - lo).to_f64_lossless() / 3.0 * (1.0 - 1e-9));
-            }
-        }
-        let rl = T::lit(rl).max(rc);
         let cells = CellList::new(domain, rl)?;
         let list = NeighbourList::new(rc, rl, &domain);
         let ghosts = NeighbourList::new(rc, rl, &domain);
@@ -301,21 +345,6 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         };
         for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
             *pr = self.eos.pressure(r);
-        }
-        let env64 = PairEnv::<f64> {
-            h: self.h,
-            eta2: 0.01 * self.h * self.h,
-            c0: self.eos.c0(),
-            rho0,
-            b: self.eos.b(),
-            gamma: self.eos.gamma(),
-            inv_gamma: 1.0 / self.eos.gamma(),
-            g: g_abs,
-            hydro_coef: rho0 * g_abs / self.eos.b(),
-        };
-        self.diff.validate(&env64, K::SUPPORT * self.h)?;
-        if let Some(s) = &self.shifting {
-            s.validate(D)?;
         }
         Ok(Solver {
             kernel,

@@ -1,11 +1,26 @@
 //! The wave-tank parameters (after Nunziata 2025, Table 4.1) and their validation.
 
 use crate::error::{ConfigError, require_positive};
+use crate::probe::SurfaceGauge;
 use crate::wave::dispersion::LinearWave;
 use crate::wave::motion_file::MotionSeries;
 use crate::wave::paddle::{PaddleKind, PaddleOrder};
 use crate::wave::synthesis::Component;
 use crate::wave::{G, require_finite};
+
+/// Samples per design period of the generated paddle signal (linear interpolation between
+/// samples: relative position error `(2 pi / 400)^2 / 8 = 3e-5`).
+pub(super) const SIGNAL_SAMPLES_PER_PERIOD: f64 = 400.0;
+
+/// Most samples of a generated paddle signal (two f64 arrays of this length, each copied into
+/// the paddle motion): a longer [`WaveTank::duration`] is refused.
+pub(super) const MAX_SIGNAL_SAMPLES: f64 = 1e7;
+
+/// `x` (m) rounded to a whole number of spacings `dp`, at least one: every length of the tank
+/// that meets the lattice.
+pub(super) fn on_lattice(x: f64, dp: f64) -> f64 {
+    (x / dp).round().max(1.0) * dp
+}
 
 /// The default gauge positions (wavelengths from the paddle), over the 0.5 to 3 wavelengths
 /// measured by Nunziata (2025), section 4.2, with 1.25 and 1.75 added so that incident and
@@ -123,8 +138,8 @@ impl<const D: usize> WaveTank<D> {
             depth: None,
             dp: None,
             per_height: 10.0,
-            coefh: 1.3,
-            coefsound: 20.0,
+            coefh: crate::scene::DEFAULT_COEFH,
+            coefsound: crate::scene::DEFAULT_COEFSOUND,
             gamma: 7.0,
             rho0: 1000.0,
             g: G,
@@ -213,14 +228,7 @@ impl<const D: usize> WaveTank<D> {
     /// # Errors
     /// [`ConfigError`] naming `numerics.coefh` (must be in (0.5, 3]).
     pub fn coefh(mut self, coefh: f64) -> Result<Self, ConfigError> {
-        if !(coefh > 0.5 && coefh <= 3.0) {
-            return Err(ConfigError::out_of_range(
-                "numerics.coefh",
-                coefh,
-                "in (0.5, 3.0]",
-            ));
-        }
-        self.coefh = coefh;
+        self.coefh = crate::scene::check_coefh(coefh)?;
         Ok(self)
     }
 
@@ -229,14 +237,7 @@ impl<const D: usize> WaveTank<D> {
     /// # Errors
     /// [`ConfigError`] naming `numerics.coefsound` (must be in [5, 100]).
     pub fn coefsound(mut self, coefsound: f64) -> Result<Self, ConfigError> {
-        if !(5.0..=100.0).contains(&coefsound) {
-            return Err(ConfigError::out_of_range(
-                "numerics.coefsound",
-                coefsound,
-                "in [5, 100]",
-            ));
-        }
-        self.coefsound = coefsound;
+        self.coefsound = crate::scene::check_coefsound(coefsound)?;
         Ok(self)
     }
 
@@ -308,14 +309,7 @@ impl<const D: usize> WaveTank<D> {
     /// # Errors
     /// [`ConfigError`] naming `gauge.threshold` (in (0, 1)).
     pub fn gauge_threshold(mut self, threshold: f64) -> Result<Self, ConfigError> {
-        if !(threshold > 0.0 && threshold < 1.0) {
-            return Err(ConfigError::out_of_range(
-                "gauge.threshold",
-                threshold,
-                "in (0, 1)",
-            ));
-        }
-        self.gauge_threshold = threshold;
+        self.gauge_threshold = SurfaceGauge::<D>::check_threshold(threshold)?;
         Ok(self)
     }
 
@@ -356,7 +350,38 @@ impl<const D: usize> WaveTank<D> {
     pub fn duration(mut self, duration: f64) -> Result<Self, ConfigError> {
         require_positive("wave.duration", duration)?;
         self.duration = duration;
+        self.signal_samples()?;
         Ok(self)
+    }
+
+    /// The sampling interval (s) and the number of samples of the generated paddle signal
+    /// (none for [`Drive::Series`], used as it is): 400 a period of the design wave, or of the
+    /// highest component; at most [`MAX_SIGNAL_SAMPLES`].
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `wave.duration` when the signal would be longer.
+    pub(super) fn signal_samples(&self) -> Result<(f64, usize), ConfigError> {
+        let dt = match &self.drive {
+            Drive::Series(_) => return Ok((0.0, 0)),
+            Drive::Components(c) => {
+                let f_max = c.iter().fold(1.0 / self.period, |m, c| m.max(c.frequency));
+                1.0 / (f_max * SIGNAL_SAMPLES_PER_PERIOD)
+            }
+            Drive::Regular(_) => self.period / SIGNAL_SAMPLES_PER_PERIOD,
+        };
+        let n = (self.duration / dt).ceil();
+        if n.is_nan() || n > MAX_SIGNAL_SAMPLES {
+            return Err(ConfigError::out_of_range(
+                "wave.duration",
+                self.duration,
+                format!(
+                    "<= {:.4e} s: the paddle signal is sampled every {dt:.3e} s, at most \
+                     {MAX_SIGNAL_SAMPLES:e} samples",
+                    MAX_SIGNAL_SAMPLES * dt
+                ),
+            ));
+        }
+        Ok((dt, n as usize))
     }
 
     /// Height of the walls and the paddle above the still water level (m; default
@@ -480,7 +505,7 @@ impl<const D: usize> WaveTank<D> {
             return Err(ConfigError::out_of_range(
                 "numerics.dp",
                 dp,
-                format!("<= depth / 4 = {}", d / 4.0),
+                format!("<= tank.depth / 4 = {}", d / 4.0),
             ));
         }
         if self.kind == PaddleKind::Flap && self.drive == Drive::Regular(PaddleOrder::Second) {

@@ -188,31 +188,40 @@ pub(super) fn generate<T: Real, const D: usize>(
     let n = p.len();
     assign_normals_in(&mut p, &paddle_region, wall, n_paddle_start..n);
 
-    let margin = 2.0 * dp;
-    let domain = std::array::from_fn(|k| {
-        if k == 0 {
-            Axis::Bounded {
-                lo: -l.back - margin,
-                hi: l.length + wall + margin,
+    Ok((p, l.domain::<D>()))
+}
+
+impl Layout {
+    /// The solver domain of [`generate`]: x from behind the paddle to past the end wall, z from
+    /// below the bed to a depth above the walls, y (3D) across the side walls or periodic over
+    /// the width.
+    pub(super) fn domain<const D: usize>(&self) -> [Axis<f64>; D] {
+        let wall = self.layers as f64 * self.dp;
+        let margin = 2.0 * self.dp;
+        std::array::from_fn(|k| {
+            if k == 0 {
+                Axis::Bounded {
+                    lo: -self.back - margin,
+                    hi: self.length + wall + margin,
+                }
+            } else if k + 1 == D {
+                Axis::Bounded {
+                    lo: -wall - margin,
+                    hi: self.top + self.depth,
+                }
+            } else if self.walled_y() {
+                Axis::Bounded {
+                    lo: -wall - margin,
+                    hi: self.width + wall + margin,
+                }
+            } else {
+                Axis::Periodic {
+                    lo: 0.0,
+                    hi: self.width,
+                }
             }
-        } else if k + 1 == D {
-            Axis::Bounded {
-                lo: -wall - margin,
-                hi: l.top + l.depth,
-            }
-        } else if walled {
-            Axis::Bounded {
-                lo: -wall - margin,
-                hi: l.width + wall + margin,
-            }
-        } else {
-            Axis::Periodic {
-                lo: 0.0,
-                hi: l.width,
-            }
-        }
-    });
-    Ok((p, domain))
+        })
+    }
 }
 
 /// The first `i` in `0..n` where `pred` is false, for a `pred` true on a prefix of `0..n` and
@@ -232,7 +241,8 @@ fn prefix_len(n: usize, pred: impl Fn(usize) -> bool) -> usize {
 
 /// The particle counts of [`generate`] (fluid, fixed boundary, paddle) without generating
 /// them: the same lattice sites and the same tests, counted per column along the last axis
-/// (each test is monotone along it), so a few operations per column.
+/// (each test is monotone along it), so a few operations per column; a count beyond `usize`
+/// saturates.
 pub(super) fn count<const D: usize>(l: &Layout) -> (usize, usize, usize) {
     let dp = l.dp;
     let wall = l.layers as f64 * dp;
@@ -254,7 +264,7 @@ pub(super) fn count<const D: usize>(l: &Layout) -> (usize, usize, usize) {
         };
         fluid_columns += nz - cut;
     }
-    let fluid = fluid_columns * ny;
+    let fluid = fluid_columns.saturating_mul(ny);
 
     // Boundary sites: the box around everything, classified as in `generate`.
     let walled = D == 3 && l.walled_y();
@@ -282,12 +292,12 @@ pub(super) fn count<const D: usize>(l: &Layout) -> (usize, usize, usize) {
     for i in 0..nbx {
         let x = at(x_lo, i);
         // Outside (0, width) across the flume every site is fixed.
-        fixed += y_out * nbz;
+        fixed = fixed.saturating_add(y_out.saturating_mul(nbz));
         // Inside: the bed below z = 0, then by the test on x and the beach.
         let mut f = below_bed;
         if x < 0.0 {
             if x > -wall {
-                paddle += y_in * above_bed;
+                paddle = paddle.saturating_add(y_in.saturating_mul(above_bed));
             }
         } else if x > l.length {
             f += above_bed;
@@ -299,7 +309,7 @@ pub(super) fn count<const D: usize>(l: &Layout) -> (usize, usize, usize) {
             let first_out = prefix_len(nbz, |j| s(j) > 0.0).max(below_bed);
             f += first_out.saturating_sub(first_in);
         }
-        fixed += y_in * f;
+        fixed = fixed.saturating_add(y_in.saturating_mul(f));
     }
     (fluid, fixed, paddle)
 }

@@ -18,9 +18,9 @@ use crate::wave::dispersion::LinearWave;
 use crate::wave::motion_file::MotionSeries;
 use crate::wave::paddle::{PaddleConfig, PaddleKind};
 
-/// Samples per design period of the generated paddle signal (linear interpolation between
-/// samples: relative position error `(2 pi / 400)^2 / 8 = 3e-5`).
-const SIGNAL_SAMPLES_PER_PERIOD: f64 = 400.0;
+/// Most lattice sites along one axis of a tank: a larger tank is refused before it is sized,
+/// so that counting its particles never runs away (no memory holds a tank that size anyway).
+const MAX_SITES_PER_AXIS: f64 = 1e7;
 
 /// A built tank. Turn it into a solver with [`TankScene::solver_builder`]; the gauges, the
 /// design wave and the paddle signal stay here for the analysis.
@@ -85,9 +85,11 @@ pub struct TankSize {
 }
 
 impl TankSize {
-    /// All particles.
+    /// All particles (saturating at `usize::MAX`).
     pub fn total(&self) -> usize {
-        self.fluid + self.fixed + self.paddle
+        self.fluid
+            .saturating_add(self.fixed)
+            .saturating_add(self.paddle)
     }
 }
 
@@ -112,7 +114,7 @@ impl<const D: usize> WaveTank<D> {
         let dp = self.resolved_dp();
         // Every length that meets the lattice is a whole number of spacings, so that fluid and
         // boundary particles are exactly dp apart at every wall; the depth is the lattice's.
-        let on_lattice = |x: f64| (x / dp).round().max(1.0) * dp;
+        let on_lattice = |x: f64| super::config::on_lattice(x, dp);
         let depth = on_lattice(self.resolved_depth()?);
         let wave = LinearWave::from_period(self.period, depth, self.g)?;
         let lambda = wave.wavelength();
@@ -127,6 +129,7 @@ impl<const D: usize> WaveTank<D> {
             .with_ramp(self.ramp_periods * self.period)?;
         let signal = self.signal(&paddle)?;
         let stroke = signal.position().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        check_paddle_speed(&signal, eos.c0())?;
         let freeboard = self
             .freeboard
             .unwrap_or((2.0 * self.height).max(0.2 * depth));
@@ -176,6 +179,49 @@ impl<const D: usize> WaveTank<D> {
             rho0: self.rho0,
             g: self.g,
         };
+        let ahead = match self.absorber {
+            Absorber::None => format!("5 wavelengths of {lambda:.4e} m (wave.period)"),
+            Absorber::Damping { end, .. } => format!(
+                "tank.absorber.end_over_lambda = {} wavelengths of {lambda:.4e} m (wave.period)",
+                crate::error::Num(end)
+            ),
+            Absorber::Beach { toe, slope } => format!(
+                "tank.absorber.toe_over_lambda = {} wavelengths of {lambda:.4e} m (wave.period) \
+                 and a beach of tank.absorber.slope = {}",
+                crate::error::Num(toe),
+                crate::error::Num(slope)
+            ),
+        };
+        let extents = [
+            (
+                back + length + wall,
+                format!(
+                    "long: tank.back = {back:.4e} m (by default 10 wave.height) behind the \
+                     paddle, {ahead} ahead"
+                ),
+            ),
+            (
+                layout.top + wall,
+                format!(
+                    "high: tank.depth = {depth:.4e} m and tank.freeboard = {freeboard:.4e} m (by \
+                     default 2 wave.height or 0.2 tank.depth)"
+                ),
+            ),
+            (layout.width, "wide (tank.width)".to_string()),
+        ];
+        for (extent, what) in extents {
+            if (extent / dp).is_nan() || extent / dp > MAX_SITES_PER_AXIS {
+                return Err(ConfigError::out_of_range(
+                    "numerics.dp",
+                    dp,
+                    format!(
+                        ">= {:.3e}: the tank is {extent:.4e} m {what}, at most \
+                         {MAX_SITES_PER_AXIS:e} particles along it",
+                        extent / MAX_SITES_PER_AXIS
+                    ),
+                ));
+            }
+        }
         let gauge_x: Vec<f64> = gauges.iter().map(|x| x * lambda).collect();
         let gauges = gauge_x
             .iter()
@@ -268,24 +314,116 @@ impl<const D: usize> WaveTank<D> {
         })
     }
 
+    /// The solver builder of [`TankScene::solver_builder`] (smoothing length, equation of
+    /// state, domain, gravity, paddle motion, damping zone, mDBC walls) without the particles,
+    /// from the layout alone: set the options as on the real builder and call
+    /// [`SolverBuilder::check`], which then runs every check of the solver that does not read
+    /// the particles (e.g. a periodic width of at least three neighbour-list radii in 3D) on a
+    /// tank too large to build. Its `build` fails: it holds no particles.
+    ///
+    /// # Errors
+    /// As [`WaveTank::build`].
+    ///
+    /// ```
+    /// use sphwave::kernel::WendlandC2;
+    /// use sphwave::physics::{Fourtakas, Laminar};
+    /// use sphwave::integrator::Symplectic;
+    /// use sphwave::tank::{Sides, WaveTank};
+    /// let tank = WaveTank::<3>::regular(0.04, 0.8).unwrap().depth(0.3).unwrap().dp(0.02).unwrap();
+    /// let narrow = tank.clone().width(0.1, Sides::Periodic).unwrap();
+    /// let b = narrow.empty_solver_builder::<WendlandC2, Laminar, Symplectic, Fourtakas, f64>();
+    /// let e = b.unwrap().check().unwrap_err();
+    /// assert!(e.to_string().contains("axis[1] period"), "{e}");
+    /// let wide = tank.width(0.3, Sides::Periodic).unwrap();
+    /// let b = wide.empty_solver_builder::<WendlandC2, Laminar, Symplectic, Fourtakas, f64>();
+    /// assert!(b.unwrap().check().is_ok());
+    /// ```
+    pub fn empty_solver_builder<K, V, I, F, T>(
+        &self,
+    ) -> Result<SolverBuilder<D, K, V, I, F, T>, ConfigError>
+    where
+        T: Real,
+        K: Kernel,
+        V: Viscosity + Default,
+        I: Integrator + Default,
+        F: DensityDiffusion + Default,
+    {
+        let r = self.resolve()?;
+        let domain = r.layout.domain::<D>();
+        Ok(tank_builder(
+            Particles::new(),
+            (r.h, r.eos, domain, self.g),
+            r.motion,
+            r.damping,
+        ))
+    }
+
     fn signal(&self, paddle: &PaddleConfig) -> Result<MotionSeries, ConfigError> {
-        let dt = match &self.drive {
-            Drive::Components(c) => {
-                let f_max = c.iter().fold(1.0 / self.period, |m, c| m.max(c.frequency));
-                1.0 / (f_max * SIGNAL_SAMPLES_PER_PERIOD)
-            }
-            _ => self.period / SIGNAL_SAMPLES_PER_PERIOD,
-        };
-        let n = (self.duration / dt).ceil() as usize;
-        let times: Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
+        let (dt, n) = self.signal_samples()?;
+        let times = || (0..=n).map(|i| i as f64 * dt).collect::<Vec<f64>>();
         match &self.drive {
             Drive::Regular(order) => {
-                paddle.regular_signal(self.height, self.period, 0.0, *order, &times)
+                paddle.regular_signal(self.height, self.period, 0.0, *order, &times())
             }
-            Drive::Components(c) => paddle.irregular_signal(c, &times),
+            Drive::Components(c) => paddle.irregular_signal(c, &times()),
             Drive::Series(s) => Ok(s.clone()),
         }
     }
+}
+
+/// Checks that the paddle (at the still water level) moves at less than a tenth of the speed
+/// of sound, the weakly compressible regime (`c0 >= 10 max |v|`, density variations within
+/// about 1 %: Monaghan 1994); beyond it the run blows up within a few steps.
+fn check_paddle_speed(signal: &MotionSeries, c0: f64) -> Result<(), ConfigError> {
+    let (t, x) = (signal.time(), signal.position());
+    let speed = t
+        .windows(2)
+        .zip(x.windows(2))
+        .map(|(t, x)| ((x[1] - x[0]) / (t[1] - t[0])).abs())
+        .fold(
+            0.0f64,
+            |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+        );
+    if speed.is_nan() || speed >= 0.1 * c0 {
+        return Err(ConfigError::out_of_range(
+            "paddle speed",
+            speed,
+            format!(
+                "< 0.1 c0 = {:.4} m/s (weakly compressible flow: lower wave.height or wave.hs, \
+                 raise wave.period, scale the motion of wave.file, or raise numerics.coefsound)",
+                0.1 * c0
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The solver builder of a tank: the particles, smoothing length, equation of state, domain
+/// and gravity (m/s^2, along `-z`), the paddle motion, the damping zone, mDBC walls with the
+/// wall velocity.
+fn tank_builder<const D: usize, K, V, I, F, T>(
+    particles: Particles<T, D>,
+    (h, eos, domain, g): (f64, Tait, [Axis<f64>; D], f64),
+    motion: Box<dyn Motion<D>>,
+    damping: Option<DampingZone>,
+) -> SolverBuilder<D, K, V, I, F, T>
+where
+    T: Real,
+    K: Kernel,
+    V: Viscosity + Default,
+    I: Integrator + Default,
+    F: DensityDiffusion + Default,
+{
+    let mut gravity = [0.0; D];
+    gravity[D - 1] = -g;
+    let mut b = SolverBuilder::new(particles, h, eos, domain)
+        .gravity(gravity)
+        .motion(motion)
+        .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity));
+    if let Some(z) = damping {
+        b = b.damping(z);
+    }
+    b
 }
 
 /// The wavemaker motion: a translation along x (piston) or a rotation about the hinge at the
@@ -336,16 +474,12 @@ impl<T: Real, const D: usize> TankScene<T, D> {
             reason: "the particles were already handed to a solver".into(),
         })?;
         let particles = std::mem::take(&mut self.particles);
-        let mut gravity = [0.0; D];
-        gravity[D - 1] = -self.g;
-        let mut b = SolverBuilder::new(particles, self.h, self.eos, self.domain)
-            .gravity(gravity)
-            .motion(motion)
-            .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity));
-        if let Some(z) = self.damping {
-            b = b.damping(z);
-        }
-        Ok(b)
+        Ok(tank_builder(
+            particles,
+            (self.h, self.eos, self.domain, self.g),
+            motion,
+            self.damping,
+        ))
     }
 
     /// Particle shifting at this tank's spacing with the DualSPHysics defaults (Nunziata
