@@ -4,7 +4,8 @@
 //!
 //! Flumes: `calibration.flume = "sph"` (the default) runs the case's SPH tank
 //! ([`SphFlume`], one full simulation per iteration, with the case's kernel, viscosity,
-//! diffusion, integrator and wall condition; the solver's default CFL, no shifting);
+//! diffusion, integrator and wall condition; the solver's default CFL, no shifting, which
+//! validation requires);
 //! `"surrogate"` uses the library's linear [`SurrogateFlume`] (known gain and phase lag;
 //! seconds, for trying a target and its options).
 
@@ -30,7 +31,7 @@ fn paddle_of(plan: &Plan, control_x: f64) -> Result<PaddleConfig, CliError> {
     let kind = match &plan.geometry {
         Geometry::Tank2(t) => t.paddle_kind(),
         Geometry::Tank3(t) => t.paddle_kind(),
-        Geometry::DamBreak { .. } => {
+        Geometry::DamBreak2(_) | Geometry::DamBreak3(_) => {
             return Err(CliError::case("calibration: not for a dam break"));
         }
     };
@@ -54,19 +55,6 @@ pub fn calibrate(
             "calibration: missing (`sphwave calibrate` needs a [calibration] section)",
         ));
     };
-    if cal.surrogate.is_none() {
-        if plan.shifting.is_some() {
-            return Err(CliError::case(
-                "numerics.shifting: the SPH calibration flume runs without shifting; set it to false",
-            ));
-        }
-        if (plan.cfl - 0.2).abs() > 1e-12 {
-            return Err(CliError::case(format!(
-                "numerics.cfl = {}: the SPH calibration flume runs at the default 0.2",
-                plan.cfl
-            )));
-        }
-    }
     let mut dir = OutDir::new(out);
     dir.prepare(force)?;
     let outcome = match cal.surrogate {

@@ -19,23 +19,15 @@ use sphwave::kernel::{CubicSpline, Kernel, WendlandC2};
 use sphwave::physics::{
     Artificial, DensityDiffusion, Fourtakas, Laminar, MolteniColagrossi, NoDiffusion, Viscosity,
 };
+use sphwave::scene::DamBreak;
 use sphwave::tank::WaveTank;
 
 /// The set-up handed to a [`Runner`] in its dimension.
 pub enum Setup<const D: usize> {
     /// A wave tank.
     Tank(Box<WaveTank<D>>),
-    /// A dam break: box, column (m), spacing (m), gauge positions (m).
-    DamBreak {
-        /// Box size.
-        tank: [f64; D],
-        /// Column size.
-        column: [f64; D],
-        /// Spacing.
-        dp: f64,
-        /// Gauges (x, m).
-        gauges: Vec<f64>,
-    },
+    /// A dam break.
+    DamBreak(Box<DamBreak<D>>),
 }
 
 /// Something run with the case's types.
@@ -57,17 +49,6 @@ pub trait Runner {
         V: Viscosity + Default,
         I: Integrator + Default,
         F: DensityDiffusion + Default;
-}
-
-fn dam<const D: usize>(tank: &[f64], column: &[f64], dp: f64, gauges: &[f64]) -> Setup<D> {
-    // Lengths were checked by validation; missing entries cannot occur.
-    let arr = |v: &[f64]| std::array::from_fn(|k| v.get(k).copied().unwrap_or(1.0));
-    Setup::DamBreak {
-        tank: arr(tank),
-        column: arr(column),
-        dp,
-        gauges: gauges.to_vec(),
-    }
 }
 
 /// Calls `r` with the types the plan names.
@@ -163,18 +144,8 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
     match &plan.geometry {
         Geometry::Tank2(t) => two_d!(Setup::Tank(Box::new(t.clone()))),
         Geometry::Tank3(t) => three_d!(Setup::Tank(Box::new(t.clone()))),
-        Geometry::DamBreak {
-            tank,
-            column,
-            dp,
-            gauges,
-        } => {
-            if plan.dim == 3 {
-                three_d!(dam::<3>(tank, column, *dp, gauges))
-            } else {
-                two_d!(dam::<2>(tank, column, *dp, gauges))
-            }
-        }
+        Geometry::DamBreak2(d) => two_d!(Setup::DamBreak(Box::new(d.clone()))),
+        Geometry::DamBreak3(d) => three_d!(Setup::DamBreak(Box::new(d.clone()))),
     }
 }
 

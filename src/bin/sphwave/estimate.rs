@@ -1,12 +1,11 @@
 //! The size of a case before any work: particle count (from the layout, nothing allocated:
-//! [`sphwave::tank::WaveTank::size`] for a tank, the lattice counts for a dam break), memory,
+//! [`sphwave::tank::WaveTank::size`], [`sphwave::scene::DamBreak::size`]), memory,
 //! time step and number of steps; and the limit a case must stay under (`--max-particles`, by
 //! default what the machine's available memory holds).
 
 use crate::error::CliError;
 use crate::validate::{Geometry, Plan, ViscName, rename};
 use serde_json::{Value, json};
-use sphwave::wave::G;
 
 /// Memory per particle (bytes, f64), fitted to the peak resident size of `sphwave run`
 /// against the particle count (default tank at dp = 2.5 and 1.25 mm in 2D, a 0.3 m wide
@@ -34,7 +33,7 @@ pub struct Estimate {
     pub bytes_per_particle: f64,
     /// Time step (s): CFL h / c0 (and the viscous limit 0.125 h^2 / nu for laminar viscosity).
     pub dt: f64,
-    /// Steps to the end time.
+    /// Steps to the end time (at least one per gauge sample).
     pub steps: u64,
     /// Smoothing length (m).
     pub h: f64,
@@ -108,40 +107,13 @@ fn neighbours(dim: usize, radius: f64, dp: f64) -> f64 {
     }
 }
 
-/// Lattice sites `lo + (i + 1/2) dp` in `[lo, hi]` (as `sphwave::lattice::regular`).
-fn sites(lo: f64, hi: f64, dp: f64) -> u64 {
-    ((hi - lo) / dp).round().max(0.0) as u64
-}
-
-/// The particles of a dam break (as `sphwave::scene::Tank::build`): the column's lattice, and
-/// the sites of the box grown by the walls (open at the top) outside the inner box.
-fn dam_break_counts(tank: &[f64], column: &[f64], dp: f64, layers: u64) -> (u64, u64) {
-    let d = tank.len();
-    let fluid: u64 = column.iter().map(|&c| sites(0.0, c, dp)).product();
-    let wall = layers as f64 * dp;
-    let (mut all, mut inside) = (1u64, 1u64);
-    for (k, &len) in tank.iter().enumerate() {
-        let (lo, hi) = (-wall, if k + 1 < d { len + wall } else { len });
-        let n = sites(lo, hi, dp);
-        let inner = (0..n)
-            .filter(|&i| {
-                let x = lo + (i as f64 + 0.5) * dp;
-                x > 0.0 && x < len
-            })
-            .count() as u64;
-        all = all.saturating_mul(n);
-        inside = inside.saturating_mul(inner);
-    }
-    (fluid, fluid + all - inside)
-}
-
 /// The size of a checked plan, or the problems (TOML paths) that only the whole layout shows
 /// (e.g. a gauge beyond the end wall).
 pub fn estimate(plan: &Plan) -> Result<Estimate, CliError> {
     let support = 2.0; // Wendland C2 and the cubic spline: 2 h.
-    let size = |r: Result<sphwave::tank::TankSize, sphwave::ConfigError>| {
+    fn size<S>(r: Result<S, sphwave::ConfigError>) -> Result<S, CliError> {
         r.map_err(|e| CliError::case(rename(e).to_string()))
-    };
+    }
     let (particles, fluid, h, c0, dp) = match &plan.geometry {
         Geometry::Tank2(t) => {
             let s = size(t.size())?;
@@ -151,15 +123,13 @@ pub fn estimate(plan: &Plan) -> Result<Estimate, CliError> {
             let s = size(t.size())?;
             (s.total() as u64, s.fluid as u64, s.h, s.c0, s.dp)
         }
-        Geometry::DamBreak {
-            tank, column, dp, ..
-        } => {
-            let h = plan.coefh * (plan.dim as f64).sqrt() * dp;
-            let layers = sphwave::scene::boundary_layers(support * h, *dp) as u64;
-            let (fluid, all) = dam_break_counts(tank, column, *dp, layers);
-            let depth = column.last().copied().unwrap_or(0.0);
-            let c0 = plan.coefsound * (G * depth).sqrt();
-            (all, fluid, h, c0, *dp)
+        Geometry::DamBreak2(d) => {
+            let s = size(d.size())?;
+            (s.total() as u64, s.fluid as u64, s.h, s.c0, s.dp)
+        }
+        Geometry::DamBreak3(d) => {
+            let s = size(d.size())?;
+            (s.total() as u64, s.fluid as u64, s.h, s.c0, s.dp)
         }
     };
     let d = plan.dim.clamp(2, 3);
@@ -169,7 +139,10 @@ pub fn estimate(plan: &Plan) -> Result<Estimate, CliError> {
     if let ViscName::Laminar(nu) = plan.visc {
         dt = dt.min(0.125 * h * h / nu);
     }
-    let steps = (plan.end_time / dt).ceil().max(1.0);
+    // Steps are shortened to land on each gauge sample: a sample interval below dt costs a
+    // step per sample.
+    let samples = (plan.end_time / plan.gauge_interval).ceil().max(1.0);
+    let steps = (samples * (plan.gauge_interval / dt).ceil()).max((plan.end_time / dt).ceil());
     Ok(Estimate {
         particles,
         fluid,
@@ -296,21 +269,6 @@ pub fn check_limit(plan: &Plan, est: &Estimate, given: Option<u64>) -> Result<()
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn dam_break_counts_match_the_built_tank() {
-        let eos = sphwave::physics::Tait::from_coefsound(20.0, G, 0.3, 1000.0, 7.0).unwrap();
-        for (dp, coefh) in [(0.02, 1.0), (0.013, 1.3)] {
-            let h = coefh * 2f64.sqrt() * dp;
-            let tank =
-                sphwave::scene::Tank::<2>::new([1.6, 0.67], [0.4, 0.3], dp, 2.0 * h).unwrap();
-            let (p, _) = tank.build::<f64>(&eos, G).unwrap();
-            let layers = sphwave::scene::boundary_layers(2.0 * h, dp) as u64;
-            let (fluid, all) = dam_break_counts(&[1.6, 0.67], &[0.4, 0.3], dp, layers);
-            assert_eq!(fluid as usize, p.fluid_count(), "dp {dp}");
-            assert_eq!(all as usize, p.len(), "dp {dp}");
-        }
-    }
 
     #[test]
     fn the_budget_is_positive_and_named() {

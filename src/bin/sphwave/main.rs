@@ -22,6 +22,7 @@ mod error;
 mod estimate;
 mod output;
 mod plots;
+mod preflight;
 mod progress;
 mod run;
 mod study;
@@ -126,7 +127,9 @@ pub fn load(path: Option<&Path>) -> Result<(case::Case, PathBuf, String), CliErr
 }
 
 /// Validates and sizes a case (nothing is built): every problem of the case, then its size
-/// against `--max-particles`.
+/// against `--max-particles`, then the checks of the solver before its first step
+/// ([`preflight`]). `validate`, `run`, `study` and `calibrate` all pass here, so a case that
+/// validates runs.
 pub fn check(
     c: &case::Case,
     base: &Path,
@@ -135,6 +138,7 @@ pub fn check(
     let plan = validate::validate(c, base, cli.end_time).map_err(CliError::Case)?;
     let est = estimate::estimate(&plan)?;
     estimate::check_limit(&plan, &est, cli.max_particles)?;
+    preflight::preflight(&plan)?;
     Ok((plan, est))
 }
 
@@ -201,13 +205,20 @@ fn main_inner(cli: &Cli) -> Result<(), CliError> {
                     e["max_particles"] =
                         serde_json::json!(estimate::limit(&est, cli.max_particles).0);
                     estimates.push(e);
-                    estimate::check_limit(&plan, &est, cli.max_particles)
+                    estimate::check_limit(&plan, &est, cli.max_particles)?;
+                    preflight::preflight(&plan)
                 });
                 match r {
                     Ok(_) => ok.push(name),
-                    Err(CliError::Case(v)) => {
-                        problems.extend(v.into_iter().map(|m| format!("{name}: {m}")))
-                    }
+                    // Each problem names its file once (a file that does not load names
+                    // itself).
+                    Err(CliError::Case(v)) => problems.extend(v.into_iter().map(|m| {
+                        if m.starts_with(&format!("{name}: ")) {
+                            m
+                        } else {
+                            format!("{name}: {m}")
+                        }
+                    })),
                     Err(e) => problems.push(format!("{name}: {e}")),
                 }
             }

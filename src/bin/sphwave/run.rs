@@ -12,11 +12,11 @@ use sphwave::integrator::Integrator;
 use sphwave::io::write_vtk_legacy;
 use sphwave::kernel::Kernel;
 use sphwave::particles::Particles;
-use sphwave::physics::{DensityDiffusion, Tait, Viscosity};
+use sphwave::physics::{DensityDiffusion, Viscosity};
 use sphwave::probe::{GaugeRecorder, SurfaceGauge};
 use sphwave::solver::{SimulationError, Solver, SolverBuilder};
 use sphwave::tank::{HarmonicReport, regular_report};
-use sphwave::wave::{G, LinearWave};
+use sphwave::wave::LinearWave;
 use std::io::Write;
 use std::path::Path;
 
@@ -102,6 +102,32 @@ fn config_err(e: sphwave::ConfigError) -> CliError {
     CliError::case(rename(e).to_string())
 }
 
+/// The case's solver options on a builder (the run's, and the check's of
+/// [`crate::preflight`]): viscosity, diffusion, CFL, wall condition, shifting.
+pub fn configure<const D: usize, K, V, I, F, T>(
+    builder: SolverBuilder<D, K, V, I, F, T>,
+    plan: &Plan,
+    v: V,
+    f: F,
+) -> SolverBuilder<D, K, V, I, F, T>
+where
+    T: Real,
+    K: Kernel,
+    V: Viscosity + Default,
+    I: Integrator + Default,
+    F: DensityDiffusion + Default,
+{
+    let builder = builder
+        .viscosity(v)
+        .diffusion(f)
+        .cfl(plan.cfl)
+        .boundary(plan.boundary);
+    match plan.shifting {
+        Some(s) => builder.shifting(s),
+        None => builder,
+    }
+}
+
 impl Runner for Simulate<'_> {
     type Out = Result<SimOutput, CliError>;
 
@@ -138,47 +164,19 @@ impl Runner for Simulate<'_> {
                     };
                     (b, gauges, scene.depth, Some(info))
                 }
-                Setup::DamBreak {
-                    tank,
-                    column,
-                    dp,
-                    gauges,
-                } => {
-                    let h = plan.coefh * (D as f64).sqrt() * dp;
-                    let depth = column[D - 1];
-                    let eos = Tait::from_coefsound(plan.coefsound, G, depth, 1000.0, 7.0)
-                        .map_err(config_err)?;
-                    let scene = sphwave::scene::Tank::<D>::new(tank, column, dp, K::SUPPORT * h)
-                        .map_err(|e| CliError::case(format!("dam_break: {e}")))?;
-                    let (p, domain) = scene.build::<T>(&eos, G).map_err(config_err)?;
-                    let mut g = [0.0; D];
-                    g[D - 1] = -G;
-                    let b = SolverBuilder::new(p, h, eos, domain).gravity(g);
-                    let gs = gauges
+                Setup::DamBreak(d) => {
+                    let mut scene = d.build::<T>().map_err(config_err)?;
+                    let gauges = scene
+                        .gauges
                         .iter()
-                        .map(|&x| {
-                            let mut at = [0.0; D];
-                            at[0] = x;
-                            if D == 3 {
-                                at[1] = 0.5 * tank[1];
-                            }
-                            SurfaceGauge::new(at, 0.0, tank[D - 1], 0.5 * dp, 0.5)
-                                .map(|g| (format!("h_x{x:.3}"), g))
-                        })
-                        .collect::<Result<Vec<_>, _>>()
-                        .map_err(config_err)?;
-                    (b, gs, 0.0, None)
+                        .map(|(x, g)| (format!("h_x{x:.3}"), g.clone()))
+                        .collect();
+                    (scene.solver_builder(), gauges, 0.0, None)
                 }
             };
-        let mut builder = builder
-            .viscosity(v)
-            .diffusion(f)
-            .cfl(plan.cfl)
-            .boundary(plan.boundary);
-        if let Some(s) = plan.shifting {
-            builder = builder.shifting(s);
-        }
-        let mut solver: Solver<D, K, V, I, F, T> = builder.build().map_err(config_err)?;
+        let mut solver: Solver<D, K, V, I, F, T> = configure(builder, plan, v, f)
+            .build()
+            .map_err(|e| crate::preflight::solver_error(plan, e))?;
         // Everything is valid: from here on files are written.
         let mut rec = GaugeRecorder::<T, D>::new(plan.gauge_interval, level).map_err(config_err)?;
         for (label, g) in gauges {

@@ -6,7 +6,9 @@
 use crate::case::{Case, WaveSection};
 use sphwave::ConfigError;
 use sphwave::calibration::{FocusedGroup, Record};
+use sphwave::error::Num;
 use sphwave::kernel::{CubicSpline, WendlandC2};
+use sphwave::scene::DamBreak;
 use sphwave::solver::{BoundaryMethod, Shifting, Slip};
 use sphwave::tank::{Absorber, Drive, Sides, WaveTank};
 use sphwave::wave::synthesis::{Band, focused_group, random_sea};
@@ -84,17 +86,10 @@ pub enum Geometry {
     Tank2(WaveTank<2>),
     /// A 3D wave flume.
     Tank3(WaveTank<3>),
-    /// A dam break: box and column sizes (m), last axis vertical.
-    DamBreak {
-        /// Box (inner) size.
-        tank: Vec<f64>,
-        /// Water column size.
-        column: Vec<f64>,
-        /// Spacing (m).
-        dp: f64,
-        /// Gauge positions (m).
-        gauges: Vec<f64>,
-    },
+    /// A 2D dam break.
+    DamBreak2(DamBreak<2>),
+    /// A 3D dam break.
+    DamBreak3(DamBreak<3>),
 }
 
 /// The calibration target.
@@ -224,6 +219,9 @@ fn wave_warnings<const D: usize>(t: &WaveTank<D>, w: &WaveSection) -> Vec<String
     }
 }
 
+/// Most gauge samples of a run (each a row of `gauges.csv`, held in memory until written).
+const MAX_SAMPLES: f64 = 1e7;
+
 /// Collected problems.
 #[derive(Default)]
 pub struct Problems(pub Vec<String>);
@@ -237,7 +235,7 @@ impl Problems {
     }
     fn range(&mut self, path: &str, v: f64, ok: bool, allowed: &str) {
         if !(ok && v.is_finite()) {
-            self.push(format!("{path} = {v}: must be {allowed}"));
+            self.push(format!("{path} = {}: must be {allowed}", Num(v)));
         }
     }
     fn unused(&mut self, path: &str, present: bool, why: &str) {
@@ -247,35 +245,61 @@ impl Problems {
     }
 }
 
+/// The library's field names that differ from their TOML paths.
+const FIELD_PATHS: &[(&str, &str)] = &[
+    ("absorber.start", "tank.absorber.start_over_lambda"),
+    ("absorber.end", "tank.absorber.end_over_lambda"),
+    ("absorber.beta", "tank.absorber.beta"),
+    ("absorber.toe", "tank.absorber.toe_over_lambda"),
+    ("absorber.slope", "tank.absorber.slope"),
+    ("gauge.threshold", "gauges.threshold"),
+    ("viscosity.alpha", "numerics.alpha"),
+    ("viscosity.nu", "numerics.nu"),
+    ("diffusion.delta", "numerics.delta"),
+    ("cfl", "numerics.cfl"),
+    ("hs", "wave.hs"),
+    ("fp", "wave.fp"),
+    ("gamma", "wave.gamma"),
+    ("f_lo", "wave.f_lo"),
+    ("f_hi", "wave.f_hi"),
+    ("crest", "wave.crest"),
+    ("t_focus", "wave.t_focus"),
+    ("g", "gravity"),
+    ("shifting.coefficient", "numerics.shifting_coefficient"),
+    ("paddle speed", "wave: paddle speed"),
+];
+
 /// The library's field name as its TOML path.
 pub fn toml_path(field: &str) -> String {
-    let map: &[(&str, &str)] = &[
-        ("absorber.start", "tank.absorber.start_over_lambda"),
-        ("absorber.end", "tank.absorber.end_over_lambda"),
-        ("absorber.beta", "tank.absorber.beta"),
-        ("absorber.toe", "tank.absorber.toe_over_lambda"),
-        ("absorber.slope", "tank.absorber.slope"),
-        ("gauge.threshold", "gauges.threshold"),
-        ("viscosity.alpha", "numerics.alpha"),
-        ("viscosity.nu", "numerics.nu"),
-        ("diffusion.delta", "numerics.delta"),
-        ("cfl", "numerics.cfl"),
-        ("hs", "wave.hs"),
-        ("fp", "wave.fp"),
-        ("gamma", "wave.gamma"),
-        ("f_lo", "wave.f_lo"),
-        ("f_hi", "wave.f_hi"),
-        ("crest", "wave.crest"),
-        ("t_focus", "wave.t_focus"),
-        ("g", "gravity"),
-        ("shifting.coefficient", "numerics.shifting_coefficient"),
-    ];
     if let Some(rest) = field.strip_prefix("gauges[") {
         return format!("gauges.x_over_lambda[{rest}");
     }
-    map.iter()
+    FIELD_PATHS
+        .iter()
         .find(|(a, _)| *a == field)
         .map_or_else(|| field.to_string(), |(_, b)| b.to_string())
+}
+
+/// `text` with the library's dotted field names (`absorber.start`) as their TOML paths, where
+/// they stand as whole names (not inside a longer dotted name).
+fn toml_paths_in(text: &str) -> String {
+    let mut out = text.to_string();
+    for (a, b) in FIELD_PATHS.iter().filter(|(a, _)| a.contains('.')) {
+        let mut done = String::new();
+        let mut rest = out.as_str();
+        while let Some(i) = rest.find(a) {
+            let before = rest[..i].chars().next_back();
+            let after = rest[i + a.len()..].chars().next();
+            let part = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+            let whole = !part(before) && before != Some('.') && !part(after);
+            done.push_str(&rest[..i]);
+            done.push_str(if whole { b } else { a });
+            rest = &rest[i + a.len()..];
+        }
+        done.push_str(rest);
+        out = done;
+    }
+    out
 }
 
 /// Rewrites the field of a library error as its TOML path.
@@ -288,11 +312,11 @@ pub fn rename(e: ConfigError) -> ConfigError {
         } => ConfigError::OutOfRange {
             field: toml_path(&field),
             value,
-            allowed,
+            allowed: toml_paths_in(&allowed),
         },
         ConfigError::Invalid { field, reason } => ConfigError::Invalid {
             field: toml_path(&field),
-            reason,
+            reason: toml_paths_in(&reason),
         },
         other => other,
     }
@@ -314,14 +338,11 @@ fn choice<'a>(p: &mut Problems, path: &str, v: &'a str, allowed: &[&'a str]) -> 
     }
 }
 
-/// Applies a fallible setter to a copy; on error keeps the tank and records the problem.
-fn apply<const D: usize>(
-    p: &mut Problems,
-    tank: &mut WaveTank<D>,
-    f: impl FnOnce(WaveTank<D>) -> Result<WaveTank<D>, ConfigError>,
-) {
-    match f(tank.clone()) {
-        Ok(t) => *tank = t,
+/// Applies a fallible setter of a library configuration to a copy; on error keeps the
+/// configuration and records the problem.
+fn apply<C: Clone>(p: &mut Problems, config: &mut C, f: impl FnOnce(C) -> Result<C, ConfigError>) {
+    match f(config.clone()) {
+        Ok(t) => *config = t,
         Err(e) => p.config(e),
     }
 }
@@ -369,7 +390,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
     ) {
         Some("laminar") => {
             p.unused("numerics.alpha", n.alpha.is_some(), "by laminar viscosity");
-            let nu = n.nu.unwrap_or(1e-6);
+            let nu = n.nu.unwrap_or(sphwave::physics::Laminar::default().nu());
             match sphwave::physics::Laminar::new(nu) {
                 Ok(_) => Some(ViscName::Laminar(nu)),
                 Err(e) => {
@@ -380,7 +401,9 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         }
         Some(_) => {
             p.unused("numerics.nu", n.nu.is_some(), "by artificial viscosity");
-            let a = n.alpha.unwrap_or(0.01);
+            let a = n
+                .alpha
+                .unwrap_or(sphwave::physics::Artificial::default().alpha());
             match sphwave::physics::Artificial::new(a, 1.0) {
                 Ok(_) => Some(ViscName::Artificial(a)),
                 Err(e) => {
@@ -391,7 +414,9 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         }
         None => None,
     };
-    let delta = n.delta.unwrap_or(0.1);
+    let delta = n
+        .delta
+        .unwrap_or(sphwave::physics::Fourtakas::default().delta());
     let diff = match choice(
         &mut p,
         "numerics.diffusion",
@@ -445,12 +470,9 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
             _ => Precision::F64,
         }),
     };
-    p.range(
-        "numerics.cfl",
-        n.cfl,
-        n.cfl > 0.0 && n.cfl <= 1.0,
-        "in (0, 1]",
-    );
+    if let Err(e) = sphwave::integrator::check_cfl(n.cfl) {
+        p.config(e);
+    }
     p.unused(
         "numerics.shifting_coefficient",
         n.shifting_coefficient.is_some() && !n.shifting,
@@ -477,23 +499,15 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         (x, _, _) => x,
     };
     let g = &case.gauges;
-    if let Some(t) = g.threshold {
-        p.range("gauges.threshold", t, t > 0.0 && t < 1.0, "in (0, 1)");
-    }
     if let Some(a) = g.analysis_periods {
         p.range("gauges.analysis_periods", a, a >= 1.0, "finite and >= 1");
     }
-    if let Some(t) = end_time.or(case.end_time) {
-        p.range(
-            if end_time.is_some() {
-                "--end-time"
-            } else {
-                "end_time"
-            },
-            t,
-            t > 0.0,
-            "finite and > 0",
-        );
+    // The case's end time is checked also when --end-time overrides it: a case that validates
+    // runs with or without the override.
+    for (key, t) in [("end_time", case.end_time), ("--end-time", end_time)] {
+        if let Some(t) = t {
+            p.range(key, t, t > 0.0, "finite and > 0");
+        }
     }
     let vtk_interval = match case.output.vtk_interval {
         Some(0.0) => None,
@@ -516,59 +530,39 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
                 "by a dam break (use gauges.x, m)",
             );
             p.unused("calibration", case.calibration.is_some(), "by a dam break");
-            for (name, v) in [
-                ("dam_break.tank", &db.tank),
-                ("dam_break.column", &db.column),
-            ] {
-                if v.len() != dim {
-                    p.push(format!(
-                        "{name}: {} values given, must be {dim} (the dimension)",
-                        v.len()
-                    ));
-                }
-                for (k, x) in v.iter().enumerate() {
-                    p.range(&format!("{name}[{k}]"), *x, *x > 0.0, "finite and > 0");
-                }
-            }
-            for (k, (c, t)) in db.column.iter().zip(&db.tank).enumerate() {
-                if c > t {
-                    p.push(format!(
-                        "dam_break.column[{k}] = {c}: must be <= dam_break.tank[{k}] = {t}"
-                    ));
-                }
-            }
-            let dp = n.dp.unwrap_or(0.02);
-            p.range("numerics.dp", dp, dp > 0.0, "finite and > 0");
             p.unused(
                 "numerics.particles_per_height",
                 n.particles_per_height.is_some(),
                 "by a dam break",
             );
-            if let Some(h) = db.column.last() {
-                if *h / dp < 4.0 || *h / dp > 2000.0 {
-                    p.push(format!(
-                        "numerics.dp = {dp}: must give 4 to 2000 particles over the column \
-                         height {h}"
-                    ));
-                }
-                info = (*h, 0.0, *h, dp, false);
-            }
-            let xs = g.x.clone().unwrap_or_default();
-            for (i, x) in xs.iter().enumerate() {
-                let len = db.tank.first().copied().unwrap_or(0.0);
-                p.range(
-                    &format!("gauges.x[{i}]"),
-                    *x,
-                    *x > 0.0 && *x < len,
-                    "in (0, dam_break.tank[0])",
+            p.unused(
+                "gauges.analysis_periods",
+                g.analysis_periods.is_some(),
+                "by a dam break (no wave analysis)",
+            );
+            let geometry = match dim {
+                3 => dam_break_for::<3>(case, db, kernel, &mut p).map(Geometry::DamBreak3),
+                _ => dam_break_for::<2>(case, db, kernel, &mut p).map(Geometry::DamBreak2),
+            };
+            if let Some(Geometry::DamBreak2(d)) = &geometry {
+                info = (
+                    d.column_height(),
+                    0.0,
+                    d.column_height(),
+                    d.spacing(),
+                    false,
                 );
             }
-            Some(Geometry::DamBreak {
-                tank: db.tank.clone(),
-                column: db.column.clone(),
-                dp,
-                gauges: xs,
-            })
+            if let Some(Geometry::DamBreak3(d)) = &geometry {
+                info = (
+                    d.column_height(),
+                    0.0,
+                    d.column_height(),
+                    d.spacing(),
+                    false,
+                );
+            }
+            geometry
         }
         (Some(_), Some(w), None) | (None, Some(w), None) => {
             p.unused(
@@ -638,10 +632,22 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         p.range("wave.periods", per, per > 0.0, "finite and > 0");
     }
     let end = end_time.or(case.end_time).unwrap_or(default_end);
+    if interval > 0.0 && end / interval > MAX_SAMPLES {
+        p.push(format!(
+            "gauges.interval = {}: must be >= {} s, the run's {} s over at most {MAX_SAMPLES:e} \
+             samples",
+            Num(interval),
+            Num(end / MAX_SAMPLES),
+            Num(end)
+        ));
+    }
     let calibration = match (&case.calibration, &case.wave) {
         (Some(c), Some(w)) => calibration_plan(c, w, base, depth, &mut p),
         _ => None,
     };
+    if let Some(cal) = calibration.as_ref().filter(|c| c.surrogate.is_none()) {
+        sph_flume_rules(case, cal, geometry.as_ref(), &mut p);
+    }
     if !p.0.is_empty() {
         return Err(p.0);
     }
@@ -689,6 +695,65 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         },
         warnings,
     })
+}
+
+/// The dam break of a case: the `[dam_break]` sizes, spacing, coefh, coefsound and gauges set
+/// on the library's [`DamBreak`], whose setters own the checks and name the TOML paths.
+fn dam_break_for<const D: usize>(
+    case: &Case,
+    db: &crate::case::DamBreakSection,
+    kernel: Option<KernelName>,
+    p: &mut Problems,
+) -> Option<DamBreak<D>> {
+    let n = &case.numerics;
+    let mut shape_ok = true;
+    for (name, v) in [
+        ("dam_break.tank", &db.tank),
+        ("dam_break.column", &db.column),
+    ] {
+        if v.len() != D {
+            p.push(format!(
+                "{name}: {} values given, must be {D} (the dimension)",
+                v.len()
+            ));
+            shape_ok = false;
+        }
+    }
+    let arr = |v: &[f64]| -> [f64; D] { std::array::from_fn(|k| v.get(k).copied().unwrap_or(1.0)) };
+    let built = if shape_ok {
+        DamBreak::<D>::new(arr(&db.tank), arr(&db.column)).map_err(|e| p.config(e))
+    } else {
+        Err(())
+    };
+    let Ok(mut d) = built else {
+        // The other values are still checked by their owners.
+        for r in [
+            sphwave::scene::check_coefh(n.coefh),
+            sphwave::scene::check_coefsound(n.coefsound),
+        ] {
+            if let Err(e) = r {
+                p.config(e);
+            }
+        }
+        return None;
+    };
+    d = match kernel {
+        Some(KernelName::CubicSpline) => d.for_kernel::<CubicSpline>(),
+        _ => d.for_kernel::<WendlandC2>(),
+    };
+    if let Some(dp) = n.dp {
+        apply(p, &mut d, |x| x.dp(dp));
+    }
+    apply(p, &mut d, |x| x.coefh(n.coefh));
+    apply(p, &mut d, |x| x.coefsound(n.coefsound));
+    let g = &case.gauges;
+    if let Some(xs) = &g.x {
+        apply(p, &mut d, |x| x.gauges(xs));
+    }
+    if let Some(t) = g.threshold {
+        apply(p, &mut d, |x| x.gauge_threshold(t));
+    }
+    Some(d)
 }
 
 fn tank_info<const D: usize>(t: &WaveTank<D>, w: &WaveSection) -> (f64, f64, f64, f64, bool) {
@@ -1052,9 +1117,68 @@ fn tank_for<const D: usize>(
     });
     let dur = w.duration.unwrap_or(end + period).max(end + period);
     if dur.is_finite() && dur > 0.0 {
-        apply(p, &mut tank, |x| x.duration(dur));
+        match tank.clone().duration(dur) {
+            Ok(t) => tank = t,
+            // The signal is as long as the run (plus a period) unless wave.duration is longer.
+            Err(ConfigError::OutOfRange { allowed, .. }) if w.duration.is_none_or(|d| d < dur) => {
+                let key = match (end_time, case.end_time) {
+                    (Some(_), _) => "--end-time",
+                    (None, Some(_)) => "end_time",
+                    (None, None) if kind == "regular" => "wave.periods",
+                    _ => "wave.duration",
+                };
+                p.push(format!(
+                    "{key}: the paddle signal of the run plus one period, {} s, must be {allowed}",
+                    Num(dur)
+                ));
+            }
+            Err(e) => p.config(e),
+        }
     }
     Some(tank)
+}
+
+/// What the SPH calibration flume ([`sphwave::tank::SphFlume`], `calibration.flume = "sph"`)
+/// runs with: the solver's default CFL, no shifting, the control point before the end wall
+/// (its gauge).
+fn sph_flume_rules(case: &Case, cal: &CalPlan, geometry: Option<&Geometry>, p: &mut Problems) {
+    let n = &case.numerics;
+    let cfl = sphwave::integrator::DEFAULT_CFL;
+    if n.shifting {
+        p.push(
+            "numerics.shifting = true: the SPH calibration flume (calibration.flume = \"sph\") \
+             runs without shifting; must be false (or calibration.flume = \"surrogate\")",
+        );
+    }
+    if n.cfl != cfl {
+        p.push(format!(
+            "numerics.cfl = {}: the SPH calibration flume (calibration.flume = \"sph\") runs \
+             at the solver's default; must be {cfl}",
+            n.cfl
+        ));
+    }
+    fn control<const D: usize>(t: &WaveTank<D>, x: f64, p: &mut Problems) {
+        let Ok(wave) = t.design_wave() else {
+            return;
+        };
+        // As `SphFlume::new`: one gauge at the control point.
+        let at = x / wave.wavelength();
+        if let Err(ConfigError::OutOfRange { field, allowed, .. }) =
+            t.clone().gauges(&[at]).and_then(|t| t.size())
+        {
+            if field == "gauges[0]" {
+                p.push(format!(
+                    "calibration.control_x = {x}: must be inside the tank, {at:.4} wavelengths \
+                     {allowed}"
+                ));
+            }
+        }
+    }
+    match geometry {
+        Some(Geometry::Tank2(t)) => control(t, cal.control_x, p),
+        Some(Geometry::Tank3(t)) => control(t, cal.control_x, p),
+        _ => {}
+    }
 }
 
 fn calibration_plan(
@@ -1234,6 +1358,24 @@ mod tests {
                 (a.min(x), b.max(x))
             });
         hi - lo
+    }
+
+    #[test]
+    fn library_names_become_toml_paths_in_messages() {
+        let e = rename(ConfigError::out_of_range(
+            "absorber.end",
+            3.0,
+            "finite and > absorber.start = 4",
+        ));
+        assert_eq!(
+            e.to_string(),
+            "tank.absorber.end_over_lambda = 3: must be finite and > \
+             tank.absorber.start_over_lambda = 4"
+        );
+        assert_eq!(
+            toml_paths_in("tank.absorber.start_over_lambda, xabsorber.start"),
+            "tank.absorber.start_over_lambda, xabsorber.start"
+        );
     }
 
     #[test]
