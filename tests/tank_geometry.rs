@@ -257,7 +257,7 @@ fn still_water_gauges_read_the_level_after_settling_2d() {
     assert!(e < 0.060 + 0.02, "largest |eta| over 1-2 s: {e} dp");
 }
 
-/// The narrow 3D flume, periodic across (10 k particles), 2 s of still water.
+/// The narrow 3D flume, periodic across (11 k particles), 2 s of still water.
 #[test]
 #[ignore = "slow: 2 s of a 3D flume"]
 fn still_water_gauges_read_the_level_after_settling_3d() {
