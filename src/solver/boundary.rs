@@ -220,7 +220,7 @@ pub(crate) fn mdbc_correct<T: Real, K: Kernel, const D: usize>(
         .par_iter_mut()
         .zip(out.visc_vel.par_iter_mut())
         .zip(out.active.par_iter_mut())
-        .with_min_len(256)
+        .with_max_len(super::busy_pool::piece_len(p.len()))
         .enumerate()
         .for_each(|(b, ((rho_b, vel_b), on_b))| {
             *rho_b = p.rho[b];

@@ -43,7 +43,7 @@ use crate::dim::Vector;
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::NeighbourList;
 use crate::particles::ParticleKind;
-use crate::physics::{DensityDiffusion, Pair, PairEnv, Viscosity};
+use crate::physics::{DensityDiffusion, Pair, PairEnv, Tait, Viscosity};
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -78,30 +78,51 @@ pub(crate) struct Derived<'a, T: Real, const D: usize> {
     pub visc_vel: Option<&'a [Vector<T, D>]>,
 }
 
-/// Packs the record of every particle: `[x (D), v (D), rho, P, m, fluid mask]`, where `v` is
-/// the velocity the particle shows its neighbours (its own, or the mDBC extrapolated one).
+/// What [`pack_records`] reads of each particle.
+pub(crate) struct RecordSource<'a, T: Real, const D: usize> {
+    /// Positions (m).
+    pub pos: &'a [Vector<T, D>],
+    /// The velocity each particle shows its neighbours (m/s).
+    pub vel: &'a [Vector<T, D>],
+    /// Densities (kg/m^3).
+    pub rho: &'a [T],
+    /// Masses (kg).
+    pub mass: &'a [T],
+    /// Kinds (the fluid mask).
+    pub kind: &'a [ParticleKind],
+}
+
+/// Computes every particle's pressure from its density through `eos` into `press` and packs
+/// its record: `[x (D), v (D), rho, P, m, fluid mask]`, where `v` is the velocity the
+/// particle shows its neighbours (its own, or the mDBC extrapolated one). One parallel pass.
+/// (A record carrying `1 / rho` as well, to save the pair loop a division, measured 15 %
+/// slower in f32: the longer record costs more than the division.)
 pub(crate) fn pack_records<T: Real, const D: usize>(
     rec: &mut [T],
-    pos: &[Vector<T, D>],
-    vel: &[Vector<T, D>],
-    rho: &[T],
-    press: &[T],
-    mass: &[T],
-    fluid: impl Fn(usize) -> bool + Sync,
+    press: &mut [T],
+    eos: &Tait,
+    src: RecordSource<'_, T, D>,
 ) {
     let s = record_len(D);
     rec.par_chunks_mut(s)
+        .zip(press.par_iter_mut())
         .with_min_len(512)
         .enumerate()
-        .for_each(|(i, r)| {
+        .for_each(|(i, (r, pr))| {
+            let rho = src.rho[i];
+            *pr = eos.pressure(rho);
             for k in 0..D {
-                r[k] = pos[i][k];
-                r[D + k] = vel[i][k];
+                r[k] = src.pos[i][k];
+                r[D + k] = src.vel[i][k];
             }
-            r[2 * D] = rho[i];
-            r[2 * D + 1] = press[i];
-            r[2 * D + 2] = mass[i];
-            r[2 * D + 3] = if fluid(i) { T::one() } else { T::zero() };
+            r[2 * D] = rho;
+            r[2 * D + 1] = *pr;
+            r[2 * D + 2] = src.mass[i];
+            r[2 * D + 3] = if src.kind[i].is_fluid() {
+                T::one()
+            } else {
+                T::zero()
+            };
         });
 }
 
@@ -171,7 +192,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         .zip(out.drho.par_iter_mut())
         .zip(out.visc_dt.par_iter_mut())
         .zip(out.pairs.par_iter_mut())
-        .with_min_len(64)
+        .with_max_len(super::busy_pool::piece_len(kind.len()))
         .enumerate()
         .for_each_init(
             || Batch::<T> {

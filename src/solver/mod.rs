@@ -20,6 +20,7 @@
 
 mod boundary;
 mod builder;
+mod busy_pool;
 mod damping;
 mod error;
 mod interaction;
@@ -109,6 +110,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     }
 
     fn step_until(&mut self, t_limit: f64) -> Result<f64, SimulationError> {
+        // The step runs on a worker of the current rayon pool (the global one when called
+        // from outside any pool), its parallel loops forking and joining inside the pool
+        // with the other workers kept awake (`busy_pool`).
+        busy_pool::run_with_helpers(|| self.step_in_pool(t_limit))
+    }
+
+    fn step_in_pool(&mut self, t_limit: f64) -> Result<f64, SimulationError> {
         let start = Instant::now();
         let rates_before = self.rates_s;
         let t_before = self.time;
@@ -438,6 +446,11 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
 /// Moves positions back into `[lo, hi)` along the periodic axes of `dom`.
 fn wrap_positions<T: Real, const D: usize>(pos: &mut [Vector<T, D>], dom: &[Axis<T>; D]) {
+    // No parallel loop at all without a periodic axis (most tanks): a small tank pays for
+    // every fork-join of its step.
+    if !dom.iter().any(|a| matches!(a, Axis::Periodic { .. })) {
+        return;
+    }
     pos.par_iter_mut().for_each(|x| {
         for k in 0..D {
             if let Axis::Periodic { lo, hi } = dom[k] {
@@ -469,25 +482,22 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             self.rebuild_neighbours();
         }
         let t1 = Instant::now();
-        // Pressures and records of every particle; under mDBC the boundary particles' are
-        // then redone from the extrapolated density and velocity (the extrapolation reads
-        // only fluid records).
+        // Pressures and records of every particle in one pass; under mDBC the boundary
+        // particles' are then redone from the extrapolated density and velocity (the
+        // extrapolation reads only fluid records).
         let eos = &self.eos;
-        self.particles
-            .press
-            .par_iter_mut()
-            .zip(self.particles.rho.par_iter())
-            .with_min_len(1024)
-            .for_each(|(p, &r)| *p = eos.pressure(r));
-        let p = &self.particles;
+        let p = &mut self.particles;
         interaction::pack_records(
             &mut self.rec,
-            &p.pos,
-            &p.vel,
-            &p.rho,
-            &p.press,
-            &p.mass,
-            |i| p.kind[i].is_fluid(),
+            &mut p.press,
+            eos,
+            interaction::RecordSource {
+                pos: &p.pos,
+                vel: &p.vel,
+                rho: &p.rho,
+                mass: &p.mass,
+                kind: &p.kind,
+            },
         );
         let t2 = Instant::now();
         if let BoundaryMethod::Mdbc(slip) = self.boundary {
@@ -528,7 +538,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             self.rec
                 .par_chunks_mut(s)
                 .zip(p.press.par_iter_mut())
-                .with_min_len(512)
+                .with_max_len(busy_pool::piece_len(p.kind.len()))
                 .enumerate()
                 .for_each(|(i, (r, pr))| {
                     if p.kind[i].is_fluid() {
@@ -569,7 +579,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 pairs: &mut self.pairs,
             },
         );
-        self.stats.pair_interactions += self.pairs.par_iter().map(|&n| n as u64).sum::<u64>();
+        // A sum this cheap costs less on one thread than a fork-join.
+        self.stats.pair_interactions += self.pairs.iter().map(|&n| n as u64).sum::<u64>();
         self.stats.interaction_passes += 1;
         let t4 = Instant::now();
         let ph = &mut self.stats.phases;

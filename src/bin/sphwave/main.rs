@@ -159,15 +159,21 @@ fn main_inner(cli: &Cli) -> Result<(), CliError> {
     if cli.max_particles == Some(0) {
         return Err(CliError::Usage("--max-particles = 0: must be >= 1".into()));
     }
-    if let Some(n) = cli.threads {
-        if n == 0 {
-            return Err(CliError::case("--threads = 0: must be >= 1"));
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| CliError::case(format!("--threads: {e}")))?;
+    if cli.threads == Some(0) {
+        return Err(CliError::case("--threads = 0: must be >= 1"));
     }
+    // The command runs on a worker of its pool: every parallel loop of a step is then a
+    // fork-join inside the pool, not a job sent in from outside it and waited for (which
+    // costs the small tanks a large share of their step).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cli.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::case(format!("--threads: {e}")))?;
+    pool.install(|| command(cli))
+}
+
+/// The command of `cli`, run on a worker of the thread pool.
+fn command(cli: &Cli) -> Result<(), CliError> {
     let opts = run::RunOpts {
         progress: !cli.quiet && !cli.json,
         verbose: !cli.quiet && !cli.json,
