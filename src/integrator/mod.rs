@@ -81,4 +81,15 @@ pub trait Integrator: Clone + Send + Sync + std::fmt::Debug + 'static {
         s: &mut S,
         t_limit: f64,
     ) -> Result<f64, SimulationError>;
+    /// The state the scheme carries from one step to the next, as one word, for checkpoints
+    /// (see [`crate::solver::Solver::save_state`]); 0 for a scheme that carries none (its
+    /// settings are configuration, not state).
+    fn state(&self) -> u64 {
+        0
+    }
+    /// Restores a state returned by [`Integrator::state`]. A value the scheme cannot hold is
+    /// ignored: the caller checks that [`Integrator::state`] then returns what was given.
+    fn set_state(&mut self, state: u64) {
+        let _ = state;
+    }
 }

@@ -93,4 +93,15 @@ impl Integrator for Verlet {
         s.move_boundaries(t0 + dt);
         Ok(dt)
     }
+
+    /// The step counter that places the Euler steps.
+    fn state(&self) -> u64 {
+        u64::from(self.count)
+    }
+
+    fn set_state(&mut self, state: u64) {
+        if let Ok(c) = u32::try_from(state) {
+            self.count = c;
+        }
+    }
 }

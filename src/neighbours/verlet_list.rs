@@ -147,6 +147,28 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         self.x_ref.is_empty()
     }
 
+    /// The reference positions of the last build, the points the lists were built around and
+    /// the displacement rule measures from (m; empty before the first build).
+    pub fn reference_positions(&self) -> &[Vector<T, D>] {
+        &self.x_ref
+    }
+
+    /// Back to the state before the first build (the next [`NeighbourList::needs_rebuild`]
+    /// answers true), with the build count `builds`; for restoring a checkpoint.
+    pub(crate) fn reset(&mut self, builds: u64) {
+        self.start.clear();
+        self.start.push(0);
+        self.code.clear();
+        self.pairs = 0;
+        self.x_ref.clear();
+        self.builds = builds;
+    }
+
+    /// Sets the build count (after a rebuild that restores a checkpoint).
+    pub(crate) fn set_builds(&mut self, builds: u64) {
+        self.builds = builds;
+    }
+
     /// The neighbours of particle `a` (never `a` itself), in the stored order.
     #[inline(always)]
     pub fn neighbours(&self, a: usize) -> Neighbours<'_> {

@@ -20,6 +20,7 @@
 
 mod boundary;
 mod builder;
+mod checkpoint;
 mod damping;
 mod error;
 mod interaction;
@@ -33,6 +34,7 @@ pub use boundary::{
     BoundaryMethod, MDBC_CONDITION_LIMIT, MDBC_DETERMINANT_LIMIT, MDBC_KERNEL_SUM_LIMIT, Slip,
 };
 pub use builder::{DEFAULT_SKIN, SolverBuilder};
+pub use checkpoint::{CHECKPOINT_FORMAT_VERSION, CHECKPOINT_MAGIC, CheckpointError};
 pub use damping::DampingZone;
 pub use error::{BlowUpQuantity, SimulationError};
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
@@ -169,7 +171,55 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         }
         observer(self);
         let t0 = self.time;
-        let mut k = 1u64;
+        self.output_loop(t_end, output_interval, t0, 1, observer)
+    }
+
+    /// Continues a run of [`Solver::run_until`] that started at `origin` (s), for instance
+    /// after [`Solver::load_state`]: runs until `t_end` (s) and calls `observer` at the output
+    /// times `origin + k output_interval` after the current time, and at `t_end` (not at the
+    /// current time: that output was the last one before the checkpoint). The steps are
+    /// those of the uninterrupted run, so a run checkpointed at an output time and continued
+    /// gives the same states bit for bit.
+    ///
+    /// # Errors
+    /// As [`Solver::run_until`]; also `origin` not finite or after the current time.
+    pub fn continue_until<O: FnMut(&Self)>(
+        &mut self,
+        t_end: f64,
+        output_interval: f64,
+        origin: f64,
+        observer: O,
+    ) -> Result<(), SimulationError> {
+        crate::error::require_positive("output_interval", output_interval)?;
+        if !t_end.is_finite() {
+            return Err(crate::error::ConfigError::out_of_range("t_end", t_end, "finite").into());
+        }
+        if !(origin.is_finite() && origin <= self.time) {
+            return Err(crate::error::ConfigError::out_of_range(
+                "origin",
+                origin,
+                format!("finite and <= the current time {} s", self.time),
+            )
+            .into());
+        }
+        let tol = 1e-12 * output_interval.max(t_end.abs());
+        // The first output time after now (the current time is normally an output time).
+        let mut k = ((self.time - origin) / output_interval).round().max(0.0) as u64;
+        while origin + k as f64 * output_interval <= self.time + tol {
+            k += 1;
+        }
+        self.output_loop(t_end, output_interval, origin, k, observer)
+    }
+
+    /// The loop of [`Solver::run_until`] from output `k` on (output times `t0 + k interval`).
+    fn output_loop<O: FnMut(&Self)>(
+        &mut self,
+        t_end: f64,
+        output_interval: f64,
+        t0: f64,
+        mut k: u64,
+        mut observer: O,
+    ) -> Result<(), SimulationError> {
         let tol = 1e-12 * output_interval.max(t_end.abs());
         while self.time < t_end - tol {
             let t_next = (t0 + k as f64 * output_interval).min(t_end);

@@ -1,0 +1,723 @@
+//! Checkpoints: the solver's state in a versioned binary file, for resuming a run bit for bit.
+//!
+//! [`Solver::save_state`] writes, and [`Solver::load_state`] reads back into a solver built
+//! from the same case: every particle array (in the current sort order), the time, the motion
+//! time, the integrator's state, the run statistics, the last shifting pass, and the
+//! reference positions of the particle and ghost-node neighbour lists. The lists themselves
+//! are rebuilt from those positions on load: the particles were sorted by cell on exactly
+//! those positions, so the rebuild finds them already sorted (checked) and gives the same
+//! lists, and the resumed run rebuilds them at the same steps as an uninterrupted one. The
+//! rate buffers are not stored: every step computes them before reading them.
+//!
+//! Motions and damping zones are configuration: the file carries a description of the case
+//! (particle count, a hash of the fixed per-particle data, `h`, the equation of state, the
+//! options...) and loading into a solver of another case fails naming what differs. The
+//! byte layout is documented in `docs/checkpoint.md`.
+
+use super::{PhaseTimes, RunStats, Solver};
+use crate::dim::Vector;
+use crate::integrator::Integrator;
+use crate::kernel::Kernel;
+use crate::neighbours::BoundaryNeighbours;
+use crate::particles::ParticleKind;
+use crate::physics::{DensityDiffusion, Viscosity};
+use crate::real::Real;
+use std::io::{Read, Write};
+
+/// The first 8 bytes of a checkpoint file.
+pub const CHECKPOINT_MAGIC: [u8; 8] = *b"SPHWCKPT";
+
+/// The version of the byte layout that [`Solver::save_state`] writes and
+/// [`Solver::load_state`] reads (see `docs/checkpoint.md`).
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 1;
+
+/// Bytes before the header strings: magic, format version, file length.
+const PREFIX: usize = 8 + 4 + 8;
+
+/// Why a checkpoint could not be written or loaded. Loading checks everything before it
+/// changes the solver: after an error the solver is as it was.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// Reading or writing failed.
+    #[error("checkpoint I/O error: {0}")]
+    Io(#[from] std::io::Error),
+    /// The data does not start with [`CHECKPOINT_MAGIC`].
+    #[error("not a sphwave checkpoint: the data does not start with \"SPHWCKPT\"")]
+    NotACheckpoint,
+    /// Fewer bytes than the header declares.
+    #[error("truncated checkpoint: {actual} bytes, the header declares {expected}")]
+    Truncated {
+        /// Bytes the header declares.
+        expected: u64,
+        /// Bytes read.
+        actual: u64,
+    },
+    /// The CRC-32 of the contents differs from the stored one.
+    #[error(
+        "corrupted checkpoint: the contents have CRC-32 {computed:#010x}, the file stores {stored:#010x}"
+    )]
+    Checksum {
+        /// The stored checksum.
+        stored: u32,
+        /// The checksum of the contents read.
+        computed: u32,
+    },
+    /// A format version this build does not read.
+    #[error("checkpoint format version {found}: this build of sphwave reads version {supported}")]
+    Version {
+        /// The file's version.
+        found: u32,
+        /// The version this build reads.
+        supported: u32,
+    },
+    /// Written by another build of the solver: crate version, dimension, scalar, kernel,
+    /// viscosity, integrator or diffusion.
+    #[error(
+        "checkpoint of another solver type: {what} is {checkpoint} in the checkpoint, {solver} in this solver"
+    )]
+    Type {
+        /// What differs.
+        what: String,
+        /// The checkpoint's value.
+        checkpoint: String,
+        /// This solver's value.
+        solver: String,
+    },
+    /// Written by a solver of another case (particles, parameters, options).
+    #[error(
+        "checkpoint of another case: {what} is {checkpoint} in the checkpoint, {solver} in this solver"
+    )]
+    Case {
+        /// What differs.
+        what: String,
+        /// The checkpoint's value.
+        checkpoint: String,
+        /// This solver's value.
+        solver: String,
+    },
+    /// The checksum matches but the contents are not a valid state (a file not written by
+    /// [`Solver::save_state`]).
+    #[error("malformed checkpoint: {0}")]
+    Malformed(String),
+}
+
+fn malformed(msg: impl Into<String>) -> CheckpointError {
+    CheckpointError::Malformed(msg.into())
+}
+
+/// FNV-1a, 64 bits: the hash of the fixed per-particle data.
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+/// The little-endian encoder.
+struct Enc(Vec<u8>);
+
+impl Enc {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn str(&mut self, s: &str) {
+        self.u32(s.len() as u32);
+        self.0.extend_from_slice(s.as_bytes());
+    }
+    fn real<T: Real>(&mut self, v: T) {
+        write_real(&mut self.0, v);
+    }
+    fn reals<T: Real>(&mut self, v: &[T]) {
+        for &x in v {
+            self.real(x);
+        }
+    }
+    fn vectors<T: Real, const D: usize>(&mut self, v: &[Vector<T, D>]) {
+        for x in v {
+            for &c in x.iter() {
+                self.real(c);
+            }
+        }
+    }
+}
+
+/// `v` in its own width (4 bytes for f32, 8 for f64), little-endian, bit for bit.
+fn write_real<T: Real>(out: &mut Vec<u8>, v: T) {
+    let x = v.to_f64_lossless();
+    if std::mem::size_of::<T>() == 4 {
+        out.extend_from_slice(&(x as f32).to_bits().to_le_bytes());
+    } else {
+        out.extend_from_slice(&x.to_bits().to_le_bytes());
+    }
+}
+
+/// The little-endian decoder; running past the end is an error.
+struct Dec<'a> {
+    buf: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Dec<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], CheckpointError> {
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.buf.len())
+            .ok_or_else(|| malformed(format!("data ends inside a field at byte {}", self.pos)))?;
+        let s = &self.buf[self.pos..end];
+        self.pos = end;
+        Ok(s)
+    }
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], CheckpointError> {
+        let mut a = [0u8; N];
+        a.copy_from_slice(self.take(N)?);
+        Ok(a)
+    }
+    fn u8(&mut self) -> Result<u8, CheckpointError> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, CheckpointError> {
+        Ok(u32::from_le_bytes(self.array()?))
+    }
+    fn u64(&mut self) -> Result<u64, CheckpointError> {
+        Ok(u64::from_le_bytes(self.array()?))
+    }
+    fn f64(&mut self) -> Result<f64, CheckpointError> {
+        Ok(f64::from_le_bytes(self.array()?))
+    }
+    fn str(&mut self) -> Result<String, CheckpointError> {
+        let n = self.u32()? as usize;
+        let b = self.take(n)?;
+        String::from_utf8(b.to_vec()).map_err(|_| malformed("a header string is not UTF-8"))
+    }
+    fn flag(&mut self, what: &str) -> Result<bool, CheckpointError> {
+        match self.u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            v => Err(malformed(format!("{what}: flag {v}, expected 0 or 1"))),
+        }
+    }
+    fn real<T: Real>(&mut self) -> Result<T, CheckpointError> {
+        if std::mem::size_of::<T>() == 4 {
+            Ok(T::lit(f64::from(f32::from_bits(u32::from_le_bytes(
+                self.array()?,
+            )))))
+        } else {
+            Ok(T::lit(f64::from_bits(u64::from_le_bytes(self.array()?))))
+        }
+    }
+    fn reals<T: Real>(&mut self, n: usize) -> Result<Vec<T>, CheckpointError> {
+        self.bounded(n, std::mem::size_of::<T>())?;
+        (0..n).map(|_| self.real()).collect()
+    }
+    fn vectors<T: Real, const D: usize>(
+        &mut self,
+        n: usize,
+    ) -> Result<Vec<Vector<T, D>>, CheckpointError> {
+        self.bounded(n, D * std::mem::size_of::<T>())?;
+        let mut v = Vec::with_capacity(n);
+        for _ in 0..n {
+            let mut x = Vector::<T, D>::zeros();
+            for k in 0..D {
+                x[k] = self.real()?;
+            }
+            v.push(x);
+        }
+        Ok(v)
+    }
+    fn u32s(&mut self, n: usize) -> Result<Vec<u32>, CheckpointError> {
+        self.bounded(n, 4)?;
+        (0..n).map(|_| self.u32()).collect()
+    }
+    /// Fails before allocating when `n` items of `size` bytes cannot be there.
+    fn bounded(&self, n: usize, size: usize) -> Result<(), CheckpointError> {
+        match n.checked_mul(size) {
+            Some(b) if b <= self.buf.len() - self.pos => Ok(()),
+            _ => Err(malformed(format!(
+                "{n} items of {size} bytes do not fit in the {} bytes left",
+                self.buf.len() - self.pos
+            ))),
+        }
+    }
+}
+
+/// What a checkpoint holds besides the header, decoded and checked, before it is applied.
+struct State<T: Real, const D: usize> {
+    time: f64,
+    motion_time: f64,
+    integrator: u64,
+    stats: RunStats,
+    particles: crate::particles::Particles<T, D>,
+    list_builds: u64,
+    list_ref: Option<Vec<Vector<T, D>>>,
+    ghost_builds: u64,
+    ghost_ref: Option<Vec<Vector<T, D>>>,
+    shift: Option<(Vec<Vector<T, D>>, Vec<T>)>,
+}
+
+impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
+    Solver<D, K, V, I, F, T>
+{
+    /// The solver type: crate version, dimension, scalar and the names of the kernel,
+    /// viscosity, integrator and diffusion.
+    fn type_entries() -> [(&'static str, String); 7] {
+        [
+            ("crate version", env!("CARGO_PKG_VERSION").to_string()),
+            ("dimension", D.to_string()),
+            ("scalar", std::any::type_name::<T>().to_string()),
+            ("kernel", K::NAME.to_string()),
+            ("viscosity", V::NAME.to_string()),
+            ("integrator", I::NAME.to_string()),
+            ("diffusion", F::NAME.to_string()),
+        ]
+    }
+
+    /// The hash of what a case fixes per particle (kind, mass, motion index, reference
+    /// position and normal), taken in id order so that it does not depend on the sort.
+    fn particle_hash(p: &crate::particles::Particles<T, D>) -> Option<u64> {
+        let n = p.len();
+        let mut by_id = vec![usize::MAX; n];
+        for (i, &id) in p.id.iter().enumerate() {
+            let slot = by_id.get_mut(id as usize)?;
+            if *slot != usize::MAX {
+                return None;
+            }
+            *slot = i;
+        }
+        let mut h = Fnv::new();
+        let mut buf = Vec::with_capacity(64);
+        for &i in &by_id {
+            buf.clear();
+            buf.push(p.kind[i] as u8);
+            buf.extend_from_slice(&p.motion[i].to_le_bytes());
+            write_real(&mut buf, p.mass[i]);
+            for &c in p.pos_ref[i].iter().chain(p.normal_ref[i].iter()) {
+                write_real(&mut buf, c);
+            }
+            h.write(&buf);
+        }
+        Some(h.0)
+    }
+
+    /// The description of the case a checkpoint must be loaded into (see the module docs).
+    fn case_entries(&self) -> Vec<(&'static str, String)> {
+        let p = &self.particles;
+        let mut settings = self.integrator.clone();
+        settings.set_state(0);
+        let gravity: [f64; D] = std::array::from_fn(|k| self.gravity[k].to_f64_lossless());
+        vec![
+            ("particle count", p.len().to_string()),
+            ("fluid particle count", p.fluid_count().to_string()),
+            (
+                "hash of the kinds, masses, motions, reference positions and normals",
+                Self::particle_hash(p).map_or("invalid ids".into(), |h| format!("{h:#018x}")),
+            ),
+            ("h", format!("{:?}", self.kernel.h().to_f64_lossless())),
+            (
+                "neighbour list radius",
+                format!("{:?}", self.list.radius().to_f64_lossless()),
+            ),
+            ("rho0", format!("{:?}", self.eos.rho0())),
+            ("c0", format!("{:?}", self.eos.c0())),
+            ("gamma", format!("{:?}", self.eos.gamma())),
+            ("gravity", format!("{gravity:?}")),
+            ("domain", format!("{:?}", self.domain)),
+            ("cfl", format!("{:?}", self.cfl)),
+            ("dt_min", format!("{:?}", self.dt_min)),
+            ("density band", format!("{:?}", self.density_band)),
+            ("boundary method", format!("{:?}", self.boundary)),
+            ("viscosity settings", format!("{:?}", self.visc)),
+            ("diffusion settings", format!("{:?}", self.diff)),
+            ("integrator settings", format!("{settings:?}")),
+            (
+                "shifting",
+                format!("{:?}", self.shifting.as_ref().map(|s| s.config)),
+            ),
+            ("damping zones", format!("{:?}", self.damping)),
+            ("motion count", self.motions.len().to_string()),
+        ]
+    }
+
+    /// Writes the solver's state as a checkpoint (layout in `docs/checkpoint.md`): load it
+    /// with [`Solver::load_state`] into a solver built from the same case, and the run goes on
+    /// exactly as it would have without the interruption (bitwise identical particle arrays).
+    ///
+    /// # Errors
+    /// [`CheckpointError::Io`] from the writer.
+    pub fn save_state(&self, w: &mut impl Write) -> Result<(), CheckpointError> {
+        let mut e = Enc(Vec::new());
+        e.0.extend_from_slice(&CHECKPOINT_MAGIC);
+        e.u32(CHECKPOINT_FORMAT_VERSION);
+        e.u64(0); // The file length, filled in below.
+        for (_, v) in Self::type_entries() {
+            e.str(&v);
+        }
+        let case = self.case_entries();
+        e.u32(case.len() as u32);
+        for (k, v) in &case {
+            e.str(k);
+            e.str(v);
+        }
+        e.f64(self.time);
+        e.f64(self.motion_time);
+        e.u64(self.integrator.state());
+        let s = &self.stats;
+        for v in [
+            s.steps,
+            s.particle_steps,
+            s.pair_interactions,
+            s.interaction_passes,
+            s.neighbour_builds,
+        ] {
+            e.u64(v);
+        }
+        let ph = &s.phases;
+        for v in [
+            s.wall_s,
+            s.dt_min,
+            s.dt_max,
+            ph.neighbours,
+            ph.mdbc,
+            ph.pack,
+            ph.pairs,
+            ph.integrate,
+            ph.shifting,
+            ph.damping,
+            ph.check,
+        ] {
+            e.f64(v);
+        }
+        let p = &self.particles;
+        e.u64(p.len() as u64);
+        e.vectors(&p.pos);
+        e.vectors(&p.vel);
+        e.reals(&p.rho);
+        e.reals(&p.press);
+        e.reals(&p.mass);
+        for &k in &p.kind {
+            e.u8(k as u8);
+        }
+        for &v in p.id.iter().chain(&p.motion) {
+            e.u32(v);
+        }
+        e.vectors(&p.pos_ref);
+        e.vectors(&p.pos_saved);
+        e.vectors(&p.vel_saved);
+        e.reals(&p.rho_saved);
+        e.vectors(&p.normal);
+        e.vectors(&p.normal_ref);
+        for list in [&self.list, &self.ghosts] {
+            e.u64(list.builds());
+            let r = list.reference_positions();
+            e.u8(u8::from(!r.is_empty()));
+            e.vectors(r);
+        }
+        match &self.shifting {
+            Some(st) => {
+                e.u8(1);
+                e.vectors(&st.shift);
+                e.reals(&st.div_r);
+            }
+            None => e.u8(0),
+        }
+        let len = (e.0.len() + 4) as u64;
+        e.0[12..20].copy_from_slice(&len.to_le_bytes());
+        let crc = crc32fast::hash(&e.0);
+        e.u32(crc);
+        w.write_all(&e.0)?;
+        w.flush()?;
+        Ok(())
+    }
+
+    /// Loads a checkpoint written by [`Solver::save_state`] of a solver of the same type
+    /// built from the same case (the same particles, parameters, motions and options), and
+    /// rebuilds the neighbour lists as they were at the save.
+    ///
+    /// # Errors
+    /// A [`CheckpointError`] naming the problem: I/O, not a checkpoint, truncated, checksum,
+    /// format version, another solver type or another case (naming what differs), malformed
+    /// contents. On an error the solver is unchanged.
+    pub fn load_state(&mut self, r: &mut impl Read) -> Result<(), CheckpointError> {
+        let mut buf = Vec::new();
+        r.read_to_end(&mut buf)?;
+        if buf.len() < CHECKPOINT_MAGIC.len()
+            || buf[..CHECKPOINT_MAGIC.len()] != CHECKPOINT_MAGIC[..]
+        {
+            if !buf.is_empty() && CHECKPOINT_MAGIC.starts_with(&buf[..buf.len().min(8)]) {
+                return Err(CheckpointError::Truncated {
+                    expected: PREFIX as u64 + 4,
+                    actual: buf.len() as u64,
+                });
+            }
+            return Err(CheckpointError::NotACheckpoint);
+        }
+        if buf.len() < PREFIX {
+            return Err(CheckpointError::Truncated {
+                expected: PREFIX as u64 + 4,
+                actual: buf.len() as u64,
+            });
+        }
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&buf[12..PREFIX]);
+        let expected = u64::from_le_bytes(len);
+        let actual = buf.len() as u64;
+        if expected < PREFIX as u64 + 4 {
+            return Err(malformed(format!(
+                "the header declares {expected} bytes, less than the header itself"
+            )));
+        }
+        if actual < expected {
+            return Err(CheckpointError::Truncated { expected, actual });
+        }
+        if actual > expected {
+            return Err(malformed(format!(
+                "{} bytes after the end the header declares ({expected} bytes)",
+                actual - expected
+            )));
+        }
+        let body = buf.len() - 4;
+        let mut crc = [0u8; 4];
+        crc.copy_from_slice(&buf[body..]);
+        let stored = u32::from_le_bytes(crc);
+        let computed = crc32fast::hash(&buf[..body]);
+        if stored != computed {
+            return Err(CheckpointError::Checksum { stored, computed });
+        }
+        let mut d = Dec {
+            buf: &buf[..body],
+            pos: 8,
+        };
+        let found = d.u32()?;
+        if found != CHECKPOINT_FORMAT_VERSION {
+            return Err(CheckpointError::Version {
+                found,
+                supported: CHECKPOINT_FORMAT_VERSION,
+            });
+        }
+        d.u64()?;
+        for (what, mine) in Self::type_entries() {
+            let theirs = d.str()?;
+            if theirs != mine {
+                return Err(CheckpointError::Type {
+                    what: what.into(),
+                    checkpoint: theirs,
+                    solver: mine,
+                });
+            }
+        }
+        let mine = self.case_entries();
+        let count = d.u32()? as usize;
+        let mut theirs = Vec::new();
+        for _ in 0..count.min(mine.len() + 1) {
+            theirs.push((d.str()?, d.str()?));
+        }
+        for (i, (what, value)) in mine.iter().enumerate() {
+            match theirs.get(i) {
+                Some((k, v)) if k == what && v == value => {}
+                Some((k, v)) if k == what => {
+                    return Err(CheckpointError::Case {
+                        what: what.to_string(),
+                        checkpoint: v.clone(),
+                        solver: value.clone(),
+                    });
+                }
+                _ => {
+                    return Err(malformed(format!(
+                        "the case description has no entry \"{what}\" at position {i}"
+                    )));
+                }
+            }
+        }
+        if theirs.len() != mine.len() {
+            return Err(malformed(format!(
+                "the case description has {count} entries, expected {}",
+                mine.len()
+            )));
+        }
+        let state = self.decode(&mut d)?;
+        if d.pos != d.buf.len() {
+            return Err(malformed(format!(
+                "{} bytes left after the state",
+                d.buf.len() - d.pos
+            )));
+        }
+        self.apply(state)
+    }
+
+    /// Decodes and checks the state after the header.
+    fn decode(&self, d: &mut Dec<'_>) -> Result<State<T, D>, CheckpointError> {
+        let time = d.f64()?;
+        let motion_time = d.f64()?;
+        let integrator = d.u64()?;
+        let mut stats = RunStats {
+            steps: d.u64()?,
+            particle_steps: d.u64()?,
+            pair_interactions: d.u64()?,
+            interaction_passes: d.u64()?,
+            neighbour_builds: d.u64()?,
+            ..RunStats::default()
+        };
+        stats.wall_s = d.f64()?;
+        stats.dt_min = d.f64()?;
+        stats.dt_max = d.f64()?;
+        stats.phases = PhaseTimes {
+            neighbours: d.f64()?,
+            mdbc: d.f64()?,
+            pack: d.f64()?,
+            pairs: d.f64()?,
+            integrate: d.f64()?,
+            shifting: d.f64()?,
+            damping: d.f64()?,
+            check: d.f64()?,
+        };
+        let n = self.particles.len();
+        let stored_n = d.u64()?;
+        if stored_n != n as u64 {
+            return Err(malformed(format!(
+                "{stored_n} particles in the state, {n} in the case description"
+            )));
+        }
+        let mut p = crate::particles::Particles::<T, D>::new();
+        p.pos = d.vectors(n)?;
+        p.vel = d.vectors(n)?;
+        p.rho = d.reals(n)?;
+        p.press = d.reals(n)?;
+        p.mass = d.reals(n)?;
+        d.bounded(n, 1)?;
+        p.kind = (0..n)
+            .map(|i| match d.u8()? {
+                0 => Ok(ParticleKind::Fluid),
+                1 => Ok(ParticleKind::FixedBoundary),
+                2 => Ok(ParticleKind::MovingBoundary),
+                k => Err(malformed(format!("particle {i}: kind {k}"))),
+            })
+            .collect::<Result<_, _>>()?;
+        p.id = d.u32s(n)?;
+        p.motion = d.u32s(n)?;
+        p.pos_ref = d.vectors(n)?;
+        p.pos_saved = d.vectors(n)?;
+        p.vel_saved = d.vectors(n)?;
+        p.rho_saved = d.reals(n)?;
+        p.normal = d.vectors(n)?;
+        p.normal_ref = d.vectors(n)?;
+        let mine = Self::particle_hash(&self.particles);
+        if Self::particle_hash(&p) != mine {
+            return Err(malformed(
+                "the particle arrays do not match the case description (ids, kinds, masses, \
+                 motions, reference positions or normals)",
+            ));
+        }
+        let mut refs = [(0u64, None), (0u64, None)];
+        for (which, slot) in ["particle", "ghost-node"].iter().zip(refs.iter_mut()) {
+            slot.0 = d.u64()?;
+            if d.flag(&format!("{which} neighbour list"))? {
+                slot.1 = Some(d.vectors(n)?);
+            }
+        }
+        let [(list_builds, list_ref), (ghost_builds, ghost_ref)] = refs;
+        let mdbc = matches!(self.boundary, super::BoundaryMethod::Mdbc(_));
+        if ghost_ref.is_some() && (!mdbc || list_ref.is_none()) {
+            return Err(malformed(
+                "a ghost-node list without mDBC or without a particle list",
+            ));
+        }
+        if mdbc && list_ref.is_some() && ghost_ref.is_none() {
+            return Err(malformed("mDBC: the ghost-node list is missing"));
+        }
+        let shift = if d.flag("shifting")? {
+            Some((d.vectors(n)?, d.reals(n)?))
+        } else {
+            None
+        };
+        if shift.is_some() != self.shifting.is_some() {
+            return Err(malformed(
+                "shifting state present without shifting, or absent",
+            ));
+        }
+        Ok(State {
+            time,
+            motion_time,
+            integrator,
+            stats,
+            particles: p,
+            list_builds,
+            list_ref,
+            ghost_builds,
+            ghost_ref,
+            shift,
+        })
+    }
+
+    /// Applies a decoded state; the one check left (the particles sorted on the lists'
+    /// reference positions) comes before any change.
+    fn apply(&mut self, s: State<T, D>) -> Result<(), CheckpointError> {
+        let mut integrator = self.integrator.clone();
+        integrator.set_state(s.integrator);
+        if integrator.state() != s.integrator {
+            return Err(malformed(format!(
+                "integrator state {} out of range for {}",
+                s.integrator,
+                I::NAME
+            )));
+        }
+        if let Some(x_ref) = &s.list_ref {
+            self.cells.build(x_ref);
+            if self.cells.order().iter().enumerate().any(|(k, &o)| k != o) {
+                return Err(malformed(
+                    "the particles are not in the cell order of the neighbour lists' \
+                     reference positions",
+                ));
+            }
+        }
+        self.integrator = integrator;
+        self.time = s.time;
+        self.motion_time = s.motion_time;
+        self.stats = s.stats;
+        self.particles = s.particles;
+        match &s.list_ref {
+            Some(x_ref) => {
+                self.cells.mark_reordered();
+                let bound = if self.boundary == super::BoundaryMethod::Dbc {
+                    BoundaryNeighbours::FluidOnly
+                } else {
+                    BoundaryNeighbours::None
+                };
+                let kind = &self.particles.kind;
+                self.list.build(&self.cells, x_ref, kind, bound);
+                self.list.set_builds(s.list_builds);
+                match &s.ghost_ref {
+                    Some(g) => {
+                        self.ghosts.build_ghosts(&self.cells, g, x_ref, kind);
+                        self.ghosts.set_builds(s.ghost_builds);
+                    }
+                    None => self.ghosts.reset(s.ghost_builds),
+                }
+            }
+            None => {
+                self.list.reset(s.list_builds);
+                self.ghosts.reset(s.ghost_builds);
+            }
+        }
+        if let (Some(st), Some((shift, div_r))) = (self.shifting.as_mut(), s.shift) {
+            st.shift = shift;
+            st.div_r = div_r;
+        }
+        Ok(())
+    }
+}
