@@ -115,6 +115,37 @@ impl<T: Real, const D: usize> GaugeRecorder<T, D> {
             .and_then(|i| self.column(i))
     }
 
+    /// Replaces the samples with `times` (s) and one column per label (see
+    /// [`GaugeRecorder::labels`]), each as long as `times`: the records of a run resumed from
+    /// a checkpoint.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming `gauges.records` when the number or the lengths of the columns
+    /// do not fit.
+    pub fn restore(&mut self, times: Vec<f64>, columns: Vec<Vec<f64>>) -> Result<(), ConfigError> {
+        let bad = |reason: String| ConfigError::Invalid {
+            field: "gauges.records".into(),
+            reason,
+        };
+        if columns.len() != self.probes.len() {
+            return Err(bad(format!(
+                "{} columns for {} probes",
+                columns.len(),
+                self.probes.len()
+            )));
+        }
+        if let Some(c) = columns.iter().find(|c| c.len() != times.len()) {
+            return Err(bad(format!(
+                "a column of {} samples for {} times",
+                c.len(),
+                times.len()
+            )));
+        }
+        self.time = times;
+        self.values = columns;
+        Ok(())
+    }
+
     /// Samples every probe on the solver's current state.
     pub fn sample<K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion>(
         &mut self,

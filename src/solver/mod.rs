@@ -171,7 +171,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         }
         observer(self);
         let t0 = self.time;
-        self.output_loop(t_end, output_interval, t0, 1, observer)
+        self.output_loop(t_end, output_interval, t0, 1, || false, observer)
+            .map(|_| ())
     }
 
     /// Continues a run of [`Solver::run_until`] that started at `origin` (s), for instance
@@ -190,6 +191,26 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         origin: f64,
         observer: O,
     ) -> Result<(), SimulationError> {
+        self.continue_until_or_stop(t_end, output_interval, origin, || false, observer)
+            .map(|_| ())
+    }
+
+    /// As [`Solver::continue_until`], asking `stop` before each step: when it answers true
+    /// the run stops there, between two steps (after the observer if at an output time), and
+    /// `Ok(false)` is returned; `Ok(true)` once `t_end` is reached. A checkpoint of the
+    /// stopped state, resumed with [`Solver::continue_until`] and the same `origin`, gives
+    /// the states of the uninterrupted run bit for bit.
+    ///
+    /// # Errors
+    /// As [`Solver::continue_until`].
+    pub fn continue_until_or_stop<O: FnMut(&Self), S: FnMut() -> bool>(
+        &mut self,
+        t_end: f64,
+        output_interval: f64,
+        origin: f64,
+        stop: S,
+        observer: O,
+    ) -> Result<bool, SimulationError> {
         crate::error::require_positive("output_interval", output_interval)?;
         if !t_end.is_finite() {
             return Err(crate::error::ConfigError::out_of_range("t_end", t_end, "finite").into());
@@ -208,22 +229,27 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         while origin + k as f64 * output_interval <= self.time + tol {
             k += 1;
         }
-        self.output_loop(t_end, output_interval, origin, k, observer)
+        self.output_loop(t_end, output_interval, origin, k, stop, observer)
     }
 
-    /// The loop of [`Solver::run_until`] from output `k` on (output times `t0 + k interval`).
-    fn output_loop<O: FnMut(&Self)>(
+    /// The loop of [`Solver::run_until`] from output `k` on (output times `t0 + k interval`),
+    /// asking `stop` before each step; false when stopped.
+    fn output_loop<O: FnMut(&Self), S: FnMut() -> bool>(
         &mut self,
         t_end: f64,
         output_interval: f64,
         t0: f64,
         mut k: u64,
+        mut stop: S,
         mut observer: O,
-    ) -> Result<(), SimulationError> {
+    ) -> Result<bool, SimulationError> {
         let tol = 1e-12 * output_interval.max(t_end.abs());
         while self.time < t_end - tol {
             let t_next = (t0 + k as f64 * output_interval).min(t_end);
             while self.time < t_next - tol {
+                if stop() {
+                    return Ok(false);
+                }
                 self.step_until(t_next)?;
             }
             // Land exactly on the output time (remove round-off of the sum of steps).
@@ -231,7 +257,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             observer(self);
             k += 1;
         }
-        Ok(())
+        Ok(true)
     }
 
     /// The particles (in the current sort order; `id` gives the original index).

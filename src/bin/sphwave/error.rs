@@ -15,6 +15,9 @@ pub enum CliError {
     Reported(String),
     /// An output could not be written (exit code 1).
     Io(String),
+    /// Stopped by Ctrl-C or SIGTERM, a checkpoint written; the message says how to resume
+    /// (exit code 130).
+    Interrupted(String),
 }
 
 impl CliError {
@@ -26,6 +29,7 @@ impl CliError {
     pub fn code(&self) -> u8 {
         match self {
             CliError::Case(_) | CliError::Usage(_) => 2,
+            CliError::Interrupted(_) => crate::interrupt::EXIT_CODE,
             _ => 1,
         }
     }
@@ -51,6 +55,7 @@ impl std::fmt::Display for CliError {
             }
             CliError::Usage(m) => writeln!(f, "{m}"),
             CliError::Io(m) => writeln!(f, "output error: {m}"),
+            CliError::Interrupted(m) => writeln!(f, "{m}"),
         }
     }
 }

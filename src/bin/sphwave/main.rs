@@ -2,6 +2,8 @@
 //!
 //! ```text
 //! sphwave run [CASE]            # no CASE: the built-in small 2D regular-wave tank
+//! sphwave run CASE --checkpoint-interval 1.0   # OUT/checkpoint.bin every simulated second
+//! sphwave resume OUT [--end-time T]            # continue the run in OUT
 //! sphwave validate CASE...      # check case files, write nothing
 //! sphwave study CASE --vary dp=0.02,0.015 --vary coefh=1.2,1.5
 //! sphwave calibrate CASE
@@ -12,14 +14,18 @@
 //! `--json`. Every case is sized before any work (particles, memory, steps; nothing built) and
 //! refused above `--max-particles`; a design wave that breaks is warned about. Every output
 //! file is written atomically (a temporary file in the same folder, synced, then renamed).
+//! Ctrl-C or SIGTERM during `run` or `resume` stops after the current step, writes a
+//! checkpoint and the outputs so far, and says how to resume.
 //! Exit codes: 0 success, 2 case/validation/usage error (nothing written), 1 a simulation
-//! failure or an output error.
+//! failure or an output error, 130 interrupted (a checkpoint written).
 
 mod calibrate;
 mod case;
+mod checkpoint;
 mod dispatch;
 mod error;
 mod estimate;
+mod interrupt;
 mod output;
 mod plots;
 mod preflight;
@@ -70,6 +76,16 @@ enum Command {
     Run {
         /// Case file (TOML).
         case: Option<PathBuf>,
+        /// Write OUT/checkpoint.bin every this many simulated seconds (at the first gauge
+        /// sample from then on) and at the end, for `sphwave resume OUT`.
+        #[arg(long, allow_negative_numbers = true)]
+        checkpoint_interval: Option<f64>,
+    },
+    /// Continue the run in a folder from its checkpoint.bin (to the run's end time, or
+    /// --end-time), writing the same outputs as `run`.
+    Resume {
+        /// The output folder of the run.
+        dir: PathBuf,
     },
     /// Validate case files (every problem is listed) and size them (particles, memory, steps;
     /// nothing is built); writes nothing.
@@ -102,17 +118,25 @@ enum Command {
 
 /// Reads and parses a case file (`None`: the built-in default case).
 pub fn load(path: Option<&Path>) -> Result<(case::Case, PathBuf, String), CliError> {
+    let text = match path {
+        None => case::DEFAULT_CASE.to_string(),
+        Some(p) => std::fs::read_to_string(p)
+            .map_err(|e| CliError::case(format!("{}: {e}", p.display())))?,
+    };
+    parse_case(&text, path)
+}
+
+/// Parses the text of a case file read from `path` (`None`: the built-in default case).
+fn parse_case(text: &str, path: Option<&Path>) -> Result<(case::Case, PathBuf, String), CliError> {
     match path {
         None => Ok((
-            case::parse(case::DEFAULT_CASE).map_err(CliError::case)?,
+            case::parse(text).map_err(CliError::case)?,
             PathBuf::from("."),
             "default".into(),
         )),
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| CliError::case(format!("{}: {e}", p.display())))?;
             let mut c =
-                case::parse(&text).map_err(|e| CliError::case(format!("{}: {e}", p.display())))?;
+                case::parse(text).map_err(|e| CliError::case(format!("{}: {e}", p.display())))?;
             let stem = p
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -135,7 +159,17 @@ pub fn check(
     base: &Path,
     cli: &Cli,
 ) -> Result<(validate::Plan, estimate::Estimate), CliError> {
-    let plan = validate::validate(c, base, cli.end_time).map_err(CliError::Case)?;
+    check_until(c, base, cli, cli.end_time)
+}
+
+/// [`check`] with the end time `end_time` instead of the command line's.
+fn check_until(
+    c: &case::Case,
+    base: &Path,
+    cli: &Cli,
+    end_time: Option<f64>,
+) -> Result<(validate::Plan, estimate::Estimate), CliError> {
+    let plan = validate::validate(c, base, end_time).map_err(CliError::Case)?;
     let est = estimate::estimate(&plan)?;
     estimate::check_limit(&plan, &est, cli.max_particles)?;
     preflight::preflight(&plan)?;
@@ -171,6 +205,7 @@ fn main_inner(cli: &Cli) -> Result<(), CliError> {
     let opts = run::RunOpts {
         progress: !cli.quiet && !cli.json,
         verbose: !cli.quiet && !cli.json,
+        checkpoint: None,
     };
     match &cli.command {
         Command::Case { print } => {
@@ -239,30 +274,75 @@ fn main_inner(cli: &Cli) -> Result<(), CliError> {
                 Err(CliError::Case(problems))
             }
         }
-        Command::Run { case } => {
-            let (c, base, _) = load(case.as_deref())?;
+        Command::Run {
+            case,
+            checkpoint_interval,
+        } => {
+            if let Some(dt) = *checkpoint_interval {
+                if !(dt.is_finite() && dt > 0.0) {
+                    return Err(CliError::Usage(format!(
+                        "--checkpoint-interval {dt}: must be finite and > 0 (s)"
+                    )));
+                }
+            }
+            let text = match case {
+                None => case::DEFAULT_CASE.to_string(),
+                Some(p) => std::fs::read_to_string(p)
+                    .map_err(|e| CliError::case(format!("{}: {e}", p.display())))?,
+            };
+            let (c, base, _) = parse_case(&text, case.as_deref())?;
             let (plan, est) = check(&c, &base, cli)?;
             report(cli, &plan.name, &plan, &est);
             let mut out = output::OutDir::new(&cli.out);
             out.prepare(cli.force)?;
-            let (summary, sim) = match run::run_plan(&plan, &mut out, &opts) {
-                Ok(r) => r,
-                Err(e) => {
-                    out.abandon();
-                    return Err(e);
-                }
+            let record = checkpoint::RunRecord {
+                case_text: text,
+                case_path: case
+                    .as_ref()
+                    .map_or(String::new(), |p| p.display().to_string()),
+                base: std::fs::canonicalize(&base).unwrap_or(base),
+                end_time: cli.end_time,
+                interval: *checkpoint_interval,
             };
-            out.finish();
-            if cli.json {
-                println!("{summary}");
-            } else if !cli.quiet {
-                run::print_summary(&summary, &cli.out);
+            let opts = run::RunOpts {
+                checkpoint: Some(run::Checkpointing {
+                    record,
+                    resume: None,
+                }),
+                ..opts
+            };
+            simulate(cli, &plan, out, &cli.out, &opts, false)
+        }
+        Command::Resume { dir } => {
+            let file = dir.join(checkpoint::FILE);
+            let bytes = std::fs::read(&file)
+                .map_err(|e| CliError::Usage(format!("{}: {e}", file.display())))?;
+            let saved = checkpoint::decode(&bytes)
+                .map_err(|e| CliError::Usage(format!("{}: {e}", file.display())))?;
+            let r = &saved.run;
+            let path = (!r.case_path.is_empty()).then(|| PathBuf::from(&r.case_path));
+            let (mut c, _, _) = parse_case(&r.case_text, path.as_deref())?;
+            if let Some(p) = &path {
+                // The stem of the file as it was run, wherever it is now.
+                if c.name.is_none() {
+                    c.name = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+                }
             }
-            match sim.failure {
-                Some(f) if cli.json => Err(CliError::Reported(f)),
-                Some(f) => Err(CliError::Simulation(f)),
-                None => Ok(()),
-            }
+            let end_time = cli.end_time.or(r.end_time);
+            let (plan, est) = check_until(&c, &r.base, cli, end_time)?;
+            report(cli, &plan.name, &plan, &est);
+            let mut out = output::OutDir::new(dir);
+            out.prepare_resume()?;
+            let mut record = saved.run.clone();
+            record.end_time = end_time;
+            let opts = run::RunOpts {
+                checkpoint: Some(run::Checkpointing {
+                    record,
+                    resume: Some(saved),
+                }),
+                ..opts
+            };
+            simulate(cli, &plan, out, dir, &opts, true)
         }
         Command::Study { case, vary } => {
             let (c, base, stem) = load(Some(case))?;
@@ -274,6 +354,48 @@ fn main_inner(cli: &Cli) -> Result<(), CliError> {
             report(cli, &plan.name, &plan, &est);
             calibrate::calibrate(&plan, &cli.out, cli.force, cli.json, &opts)
         }
+    }
+}
+
+/// `run` and `resume`: runs the plan into `out` (shown as `shown`) with Ctrl-C / SIGTERM
+/// handled, prints the summary, and turns a failure or an interruption into the error that
+/// gives the exit code.
+fn simulate(
+    cli: &Cli,
+    plan: &validate::Plan,
+    mut out: output::OutDir,
+    shown: &Path,
+    opts: &run::RunOpts,
+    resuming: bool,
+) -> Result<(), CliError> {
+    interrupt::install().map_err(CliError::Io)?;
+    let (summary, sim) = match run::run_plan(plan, &mut out, opts) {
+        Ok(r) => r,
+        Err(e) => {
+            if !resuming {
+                out.abandon();
+            }
+            return Err(e);
+        }
+    };
+    if !resuming {
+        out.finish();
+    }
+    if cli.json {
+        println!("{summary}");
+    } else if !cli.quiet {
+        run::print_summary(&summary, shown);
+    }
+    match (sim.failure, sim.interrupted) {
+        (Some(f), _) if cli.json => Err(CliError::Reported(f)),
+        (Some(f), _) => Err(CliError::Simulation(f)),
+        (None, Some(t)) => Err(CliError::Interrupted(format!(
+            "interrupted at t = {t} s: the checkpoint and the outputs so far are in {}; \
+             continue with: sphwave resume {}",
+            shown.display(),
+            shown.display()
+        ))),
+        (None, None) => Ok(()),
     }
 }
 
@@ -291,7 +413,7 @@ fn main() -> ExitCode {
         Err(e) => {
             eprint!("sphwave: {e}");
             // `validate --json` has printed its problems in its own summary.
-            let reported = matches!(e, CliError::Reported(_))
+            let reported = matches!(e, CliError::Reported(_) | CliError::Interrupted(_))
                 || matches!(cli.command, Command::Validate { .. });
             if cli.json && !reported {
                 let msgs = match &e {

@@ -183,6 +183,37 @@ impl OutDir {
         Ok(())
     }
 
+    /// For `resume`: the folder of the run to continue. Removes the temporary files a killed
+    /// run left and takes the files that the previous summary lists (and that are there) as
+    /// this run's, so that its snapshots stay listed; a file written again is listed once.
+    pub fn prepare_resume(&mut self) -> Result<(), CliError> {
+        let root = self.root.clone();
+        if !root.is_dir() {
+            return Err(CliError::Usage(format!(
+                "{}: not a folder of a run to resume",
+                root.display()
+            )));
+        }
+        let mut tmp = Vec::new();
+        temp_files(&root, &mut tmp);
+        for t in tmp {
+            std::fs::remove_file(&t).map_err(|e| io_err(&t, e))?;
+        }
+        self.files = std::fs::read_to_string(root.join("summary.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+            .and_then(|v| {
+                v.get("files").and_then(|f| f.as_array()).map(|a| {
+                    a.iter()
+                        .filter_map(|x| x.as_str().map(PathBuf::from))
+                        .filter(|p| p.is_file() && !p.ends_with("summary.json"))
+                        .collect()
+                })
+            })
+            .unwrap_or_default();
+        Ok(())
+    }
+
     /// Creates `dir` and its missing parents, remembering the ones created.
     fn mkdirs(&mut self, dir: &Path) -> std::io::Result<()> {
         let mut missing = Vec::new();
@@ -263,7 +294,9 @@ impl OutDir {
     ) -> Result<(), CliError> {
         match r {
             Ok(()) => {
-                self.files.push(path);
+                if !self.files.contains(&path) {
+                    self.files.push(path);
+                }
                 Ok(())
             }
             Err(e) => {

@@ -1,5 +1,6 @@
 //! `sphwave run`: one simulation, its gauge CSV, VTK snapshots, analysis, plots and summary.
 
+use crate::checkpoint::{self, Counters, RunRecord, Saved};
 use crate::dispatch::{Runner, Setup};
 use crate::error::CliError;
 pub use crate::output::OutDir;
@@ -27,6 +28,18 @@ pub struct RunOpts {
     pub progress: bool,
     /// Print human-readable lines on stdout.
     pub verbose: bool,
+    /// `run` and `resume`: checkpoints (and the stop on Ctrl-C / SIGTERM); `None` for the
+    /// runs of `study`.
+    pub checkpoint: Option<Checkpointing>,
+}
+
+/// The checkpoints of a `run` or `resume` (see [`crate::checkpoint`]).
+#[derive(Debug, Clone)]
+pub struct Checkpointing {
+    /// The run as started, written into each checkpoint.
+    pub record: RunRecord,
+    /// `resume`: the checkpoint to continue from.
+    pub resume: Option<Saved>,
 }
 
 /// What the tank analysis needs.
@@ -67,6 +80,8 @@ pub struct SimOutput {
     /// After a failure: the snapshot of the last state that passed the checks (the last gauge
     /// sample), its time (s) and file.
     pub last_good: Option<(f64, String)>,
+    /// Stopped by Ctrl-C or SIGTERM at this time (s), a checkpoint written.
+    pub interrupted: Option<f64>,
 }
 
 /// The fields of a particle state that a VTK snapshot shows, copied at each gauge sample so
@@ -100,6 +115,32 @@ pub struct Simulate<'a> {
 
 fn config_err(e: sphwave::ConfigError) -> CliError {
     CliError::case(rename(e).to_string())
+}
+
+/// Writes `checkpoint.bin` (atomically): the run, the counters, the gauge records and the
+/// solver state.
+fn write_checkpoint<const D: usize, K, V, I, F, T>(
+    out: &mut OutDir,
+    record: &RunRecord,
+    counters: &Counters,
+    rec: &GaugeRecorder<T, D>,
+    s: &Solver<D, K, V, I, F, T>,
+) -> Result<(), CliError>
+where
+    T: Real,
+    K: Kernel,
+    V: Viscosity,
+    I: Integrator,
+    F: DensityDiffusion,
+{
+    let mut state = Vec::new();
+    s.save_state(&mut state)
+        .map_err(|e| CliError::Io(format!("{}: {e}", checkpoint::FILE)))?;
+    let cols: Vec<&[f64]> = (0..rec.labels().len())
+        .map(|i| rec.column(i).unwrap_or(&[]))
+        .collect();
+    let bytes = checkpoint::encode(record, counters, rec.times(), &cols, &state);
+    out.write(checkpoint::FILE, |w| Ok(w.write_all(&bytes)?))
 }
 
 /// The case's solver options on a builder (the run's, and the check's of
@@ -194,9 +235,35 @@ impl Runner for Simulate<'_> {
                 plan.end_time
             );
         }
+        let ck = self.opts.checkpoint.as_ref();
+        let interval = ck.and_then(|c| c.record.interval);
+        let mut counters = Counters {
+            origin: 0.0,
+            next_vtk: 0.0,
+            vtk_index: 0,
+            next_checkpoint: interval.unwrap_or(f64::INFINITY),
+        };
+        let resumed = ck.and_then(|c| c.resume.as_ref());
+        if let Some(saved) = resumed {
+            let file = self.out.root.join(checkpoint::FILE);
+            solver
+                .load_state(&mut saved.solver.as_slice())
+                .map_err(|e| CliError::Usage(format!("{}: {e}", file.display())))?;
+            rec.restore(saved.times.clone(), saved.columns.clone())
+                .map_err(|e| CliError::Usage(format!("{}: {e}", file.display())))?;
+            counters = saved.counters;
+            if plan.end_time < solver.time() - 1e-9 * plan.gauge_interval {
+                return Err(CliError::Usage(format!(
+                    "--end-time {} s: before the time of the checkpoint in {}, {} s",
+                    plan.end_time,
+                    file.display(),
+                    solver.time()
+                )));
+            }
+        }
+        let origin = counters.origin;
+        let mut last_checkpoint = resumed.map(|_| solver.time());
         let progress = Progress::new(self.opts.progress, plan.end_time, &plan.name);
-        let mut next_vtk = 0.0;
-        let mut vtk_index = 0usize;
         let mut io_error: Option<CliError> = None;
         let mut last_good = LastGood {
             particles: Particles::new(),
@@ -204,30 +271,61 @@ impl Runner for Simulate<'_> {
         };
         let out = &mut *self.out;
         let tol = 1e-9 * plan.gauge_interval;
-        let result = solver.run_until(plan.end_time, plan.gauge_interval, |s| {
+        let mut observe = |s: &Solver<D, K, V, I, F, T>| {
             rec.sample(s);
             last_good.keep(s.particles(), s.time());
             if let Some(dt_vtk) = plan.vtk_interval {
-                if s.time() >= next_vtk - tol && io_error.is_none() {
-                    let rel = format!("vtk/{}_{vtk_index:04}.vtk", plan.name);
+                if s.time() >= counters.next_vtk - tol && io_error.is_none() {
+                    let rel = format!("vtk/{}_{:04}.vtk", plan.name, counters.vtk_index);
                     let title = format!("sphwave {} t = {} s", plan.name, s.time());
                     if let Err(e) =
                         out.write(&rel, |w| Ok(write_vtk_legacy(w, s.particles(), &title)?))
                     {
                         io_error = Some(e);
                     }
-                    vtk_index += 1;
-                    next_vtk += dt_vtk;
+                    counters.vtk_index += 1;
+                    counters.next_vtk += dt_vtk;
+                }
+            }
+            if let (Some(dt_ck), Some(c)) = (interval, ck) {
+                if s.time() >= counters.next_checkpoint - tol && io_error.is_none() {
+                    while counters.next_checkpoint <= s.time() + tol {
+                        counters.next_checkpoint += dt_ck;
+                    }
+                    if let Err(e) = write_checkpoint(out, &c.record, &counters, &rec, s) {
+                        io_error = Some(e);
+                    }
+                    last_checkpoint = Some(s.time());
                 }
             }
             progress.update(s.time(), plan.end_time, s.stats().particle_steps_per_s());
-        });
-        progress.finish();
-        let failure = match result {
-            Ok(()) => None,
-            Err(SimulationError::Config(e)) => return Err(config_err(e)),
-            Err(e) => Some(e.to_string()),
         };
+        if resumed.is_none() {
+            observe(&solver);
+        }
+        // Stopped by Ctrl-C or SIGTERM (only `run` and `resume` install the handler) between
+        // two steps; the state then goes into a checkpoint.
+        let result = solver.continue_until_or_stop(
+            plan.end_time,
+            plan.gauge_interval,
+            origin,
+            crate::interrupt::requested,
+            &mut observe,
+        );
+        progress.finish();
+        let (failure, interrupted) = match result {
+            Ok(done) => (None, (!done).then(|| solver.time())),
+            Err(SimulationError::Config(e)) => return Err(config_err(e)),
+            Err(e) => (Some(e.to_string()), None),
+        };
+        // The last state, for `resume`: when interrupted, and at the end of a run with
+        // checkpoints.
+        if let Some(c) = ck {
+            let at_end = interval.is_some() && last_checkpoint != Some(solver.time());
+            if failure.is_none() && io_error.is_none() && (interrupted.is_some() || at_end) {
+                write_checkpoint(out, &c.record, &counters, &rec, &solver)?;
+            }
+        }
         // The gauges so far, also after a failure.
         out.write("gauges.csv", |w| Ok(rec.write_csv(w)?))?;
         let last_good = match &failure {
@@ -264,6 +362,7 @@ impl Runner for Simulate<'_> {
             tank,
             failure,
             last_good,
+            interrupted,
         })
     }
 }
@@ -303,10 +402,12 @@ pub fn run_plan(
             opts,
         },
     )?;
-    let analysis = if sim.failure.is_none() {
-        analyse(plan, &sim)
-    } else {
+    let analysis = if sim.failure.is_some() {
         Err("the run failed".into())
+    } else if let Some(t) = sim.interrupted {
+        Err(format!("the run was interrupted at t = {t} s"))
+    } else {
+        analyse(plan, &sim)
     };
     if let Ok(rep) = &analysis {
         out.write("analysis.csv", |w| {
@@ -329,7 +430,7 @@ pub fn run_plan(
             Ok(())
         })?;
     }
-    if plan.plots && !sim.times.is_empty() {
+    if plan.plots && !sim.times.is_empty() && sim.interrupted.is_none() {
         plots::run_plots(
             plan,
             &sim,
@@ -366,7 +467,12 @@ pub fn run_plan(
         "failure": sim.failure,
         "last_good_snapshot": sim.last_good.as_ref().map(|l| &l.1),
         "last_good_time": sim.last_good.as_ref().map(|l| l.0),
-        "exit_code": if sim.failure.is_some() { 1 } else { 0 },
+        "interrupted_at": sim.interrupted,
+        "exit_code": match (&sim.failure, sim.interrupted) {
+            (Some(_), _) => 1,
+            (None, Some(_)) => crate::interrupt::EXIT_CODE,
+            (None, None) => 0,
+        },
         "warnings": plan.warnings,
         "estimate": crate::estimate::estimate(plan).ok().map(|e| e.to_json()),
     });
