@@ -8,8 +8,9 @@
 //! small tanks users run then gain almost nothing from a second thread.
 //!
 //! [`run_with_helpers`] runs the step with one helper job per other worker of the pool: each
-//! helper takes pending work from the pool (`rayon::yield_now`) and spins when there is none,
-//! until the step is over. The helpers only execute the step's own jobs, so the results are
+//! helper takes pending work from the pool (`rayon::yield_now`) and, when there is none,
+//! yields its core to the operating system without going to sleep, until the step is over.
+//! The helpers only change which worker runs a job, never what it computes, so the results are
 //! those of any other schedule: every loop of a step is gather-only or an order-independent
 //! reduction, bitwise identical for any number of threads.
 
@@ -61,7 +62,7 @@ pub(crate) fn piece_len(n: usize) -> usize {
     (n / (16 * rayon::current_num_threads().max(1))).max(64)
 }
 
-/// A helper: executes pending pool work, spinning when there is none, until `done`.
+/// A helper: executes pending pool work, yielding its core when there is none, until `done`.
 fn help_until(done: &AtomicBool) {
     if IN_STEP.with(Cell::get) {
         return;
@@ -70,7 +71,9 @@ fn help_until(done: &AtomicBool) {
     while !done.load(Ordering::Acquire) {
         match rayon::yield_now() {
             Some(rayon::Yield::Executed) => {}
-            _ => std::hint::spin_loop(),
+            // Nothing pending: give the core to any other runnable thread (parallel tests,
+            // another program) but stay awake, unlike a rayon worker's sleep.
+            _ => std::thread::yield_now(),
         }
     }
     IN_STEP.with(|c| c.set(false));
