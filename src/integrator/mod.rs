@@ -8,9 +8,9 @@ pub use symplectic::Symplectic;
 pub use verlet::Verlet;
 
 use crate::dim::Vector;
+use crate::error::SimulationError;
 use crate::particles::ParticleKind;
 use crate::real::Real;
-use crate::solver::SimulationError;
 
 /// The CFL number of the time step when none is given (Nunziata 2025, Table 4.2).
 pub const DEFAULT_CFL: f64 = 0.2;

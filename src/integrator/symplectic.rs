@@ -2,9 +2,9 @@
 //! `ComputeSymplecticPre/Corr`; Nunziata 2025, eqs. 2.20-2.23; Leimkuhler & Reich 2004).
 
 use super::{Integrator, Stepper};
+use crate::error::SimulationError;
 use crate::particles::ParticleKind;
 use crate::real::Real;
-use crate::solver::SimulationError;
 use rayon::prelude::*;
 
 /// Predictor: `rho = rho^n + dt/2 Drho`, `v = v^n + dt/2 (a + g)`, `r = r^n + dt/2 v^n`;

@@ -3,9 +3,9 @@
 
 use super::{Integrator, Stepper};
 use crate::error::ConfigError;
+use crate::error::SimulationError;
 use crate::particles::ParticleKind;
 use crate::real::Real;
-use crate::solver::SimulationError;
 use rayon::prelude::*;
 
 /// `v^(n+1) = v^(n-1) + 2 dt (a + g)`, `r^(n+1) = r^n + dt v^n + dt^2/2 (a + g)`,

@@ -23,7 +23,6 @@ mod builder;
 mod busy_pool;
 mod checkpoint;
 mod damping;
-mod error;
 mod interaction;
 mod motion;
 pub mod presets;
@@ -31,13 +30,13 @@ mod shifting;
 mod simd;
 mod stats;
 
+pub use crate::error::{BlowUpQuantity, SimulationError};
 pub use boundary::{
     BoundaryMethod, MDBC_CONDITION_LIMIT, MDBC_DETERMINANT_LIMIT, MDBC_KERNEL_SUM_LIMIT, Slip,
 };
 pub use builder::{DEFAULT_SKIN, SolverBuilder};
 pub use checkpoint::{CHECKPOINT_FORMAT_VERSION, CHECKPOINT_MAGIC, CheckpointError};
 pub use damping::DampingZone;
-pub use error::{BlowUpQuantity, SimulationError};
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
 pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
 pub use simd::{SimdPath, set_baseline_simd_only, set_simd_path, simd_path};

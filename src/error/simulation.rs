@@ -1,6 +1,6 @@
 //! Run-time failures of a simulation.
 
-use crate::error::ConfigError;
+use super::ConfigError;
 
 /// The quantity that left its admissible range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

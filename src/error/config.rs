@@ -1,7 +1,5 @@
-//! Configuration errors shared by every layer of the crate.
-//!
-//! Each variant names the offending field, the value given and the allowed range, so that a user
-//! can fix the input without reading the source.
+//! Configuration errors: each variant names the offending field, the value given and the allowed
+//! range, so that a user can fix the input without reading the source.
 
 /// An invalid parameter passed to a constructor or builder.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
