@@ -1,13 +1,9 @@
 //! Sampling gauges at a fixed interval during a run, into columns and CSV.
 
-use super::{PointGauge, SurfaceGauge};
+use super::{GaugeSource, PointGauge, SurfaceGauge};
 use crate::error::{ConfigError, require_positive};
-use crate::integrator::Integrator;
-use crate::kernel::Kernel;
 use crate::neighbours::CellList;
-use crate::physics::{DensityDiffusion, Viscosity};
 use crate::real::Real;
-use crate::solver::Solver;
 use std::io::Write;
 
 /// What one recorder column measures.
@@ -19,7 +15,7 @@ enum Probe<const D: usize> {
 }
 
 /// Gauges sampled at a fixed interval whatever the time step: pass
-/// [`GaugeRecorder::interval`] as the output interval of [`Solver::run_until`] and call
+/// [`GaugeRecorder::interval`] as the output interval of [`Solver::run_until`](crate::solver::Solver::run_until) and call
 /// [`GaugeRecorder::sample`] from its observer (the solver lands exactly on the sample
 /// times). Free-surface columns hold the elevation relative to a reference level (m; the
 /// still water level for a tank), velocity columns one component (m/s), pressure columns Pa;
@@ -146,11 +142,9 @@ impl<T: Real, const D: usize> GaugeRecorder<T, D> {
         Ok(())
     }
 
-    /// Samples every probe on the solver's current state.
-    pub fn sample<K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion>(
-        &mut self,
-        s: &Solver<D, K, V, I, F, T>,
-    ) {
+    /// Samples every probe on the current state of `s` (a [`Solver`](crate::solver::Solver), or any other
+    /// [`GaugeSource`]).
+    pub fn sample<S: GaugeSource<T, D>>(&mut self, s: &S) {
         let radius = s.kernel().support_radius();
         let p = s.particles();
         let cells = match &mut self.cells {

@@ -23,6 +23,7 @@ mod builder;
 mod busy_pool;
 mod checkpoint;
 mod damping;
+mod gauge_source;
 mod interaction;
 mod motion;
 pub mod presets;

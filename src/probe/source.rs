@@ -1,0 +1,31 @@
+//! What a gauge reads from a running simulation, so that the probes do not depend on the solver.
+
+use crate::kernel::{Kernel, KernelContext};
+use crate::neighbours::Axis;
+use crate::particles::Particles;
+use crate::physics::Tait;
+use crate::real::Real;
+
+/// The state a [`GaugeRecorder`](super::GaugeRecorder) samples: the particles, the kernel
+/// context, the domain, the equation of state and the simulated time.
+/// [`Solver`](crate::solver::Solver) implements it, so that
+/// [`GaugeRecorder::sample`](super::GaugeRecorder::sample) takes a solver as it is.
+pub trait GaugeSource<T: Real, const D: usize> {
+    /// The smoothing kernel.
+    type Kernel: Kernel;
+
+    /// The particles (in any order).
+    fn particles(&self) -> &Particles<T, D>;
+
+    /// The kernel context (smoothing length, support).
+    fn kernel(&self) -> &KernelContext<T, Self::Kernel, D>;
+
+    /// The domain (bounded or periodic axes, m).
+    fn domain(&self) -> &[Axis<T>; D];
+
+    /// The equation of state (pressure gauges).
+    fn eos(&self) -> &Tait;
+
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+}
