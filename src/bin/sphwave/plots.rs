@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 use crate::output::OutDir;
-use crate::run::SimOutput;
+use crate::sim_output::SimOutput;
 use crate::validate::Plan;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};

@@ -1,15 +1,15 @@
 //! What `run` checks before its first step, without building the particles, so that every
 //! case `validate` accepts runs: the solver is configured as `run` configures it
-//! ([`crate::run::configure`]: viscosity, diffusion, CFL, walls, shifting) on the library's
+//! ([`crate::configure::configure`]: viscosity, diffusion, CFL, walls, shifting) on the library's
 //! builder without particles ([`sphwave::tank::WaveTank::empty_solver_builder`],
 //! [`sphwave::scene::DamBreak::empty_solver_builder`]) and checked
 //! ([`sphwave::solver::SolverBuilder::check`]: kernel, cell grid over the domain, density
 //! diffusion against the equation of state, shifting); the gauge recorder likewise. Errors
 //! name their TOML paths.
 
+use crate::configure::configure;
 use crate::dispatch::{Runner, Setup};
 use crate::error::CliError;
-use crate::run::configure;
 use crate::validate::{Plan, rename};
 use sphwave::integrator::Integrator;
 use sphwave::kernel::Kernel;

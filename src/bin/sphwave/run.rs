@@ -1,11 +1,13 @@
 //! `sphwave run`: one simulation, its gauge CSV, VTK snapshots, analysis, plots and summary.
 
 use crate::checkpoint::{self, Counters, RunRecord, Saved};
+use crate::configure::configure;
 use crate::dispatch::{Runner, Setup};
 use crate::error::CliError;
 pub use crate::output::OutDir;
 use crate::plots;
 use crate::progress::Progress;
+use crate::sim_output::{SimOutput, TankInfo};
 use crate::validate::{Plan, rename};
 use serde_json::{Value, json};
 use sphwave::Real;
@@ -17,7 +19,6 @@ use sphwave::physics::{DensityDiffusion, Viscosity};
 use sphwave::probe::{GaugeRecorder, SurfaceGauge};
 use sphwave::solver::{SimulationError, Solver, SolverBuilder};
 use sphwave::tank::{HarmonicReport, regular_report};
-use sphwave::wave::LinearWave;
 use std::io::Write;
 use std::path::Path;
 
@@ -40,48 +41,6 @@ pub struct Checkpointing {
     pub record: RunRecord,
     /// `resume`: the checkpoint to continue from.
     pub resume: Option<Saved>,
-}
-
-/// What the tank analysis needs.
-#[derive(Debug, Clone)]
-pub struct TankInfo {
-    /// Design wave.
-    pub wave: LinearWave,
-    /// Design height (m).
-    pub height: f64,
-    /// Phase-0 point of the target (m).
-    pub x_target: f64,
-    /// Gauge positions (m).
-    pub gauge_x: Vec<f64>,
-}
-
-/// The result of one simulation.
-pub struct SimOutput {
-    /// Particles (all kinds).
-    pub particles: usize,
-    /// Fluid particles.
-    pub fluid: usize,
-    /// Steps.
-    pub steps: u64,
-    /// Wall time in the solver (s).
-    pub wall_s: f64,
-    /// Particle-steps per second.
-    pub pss: f64,
-    /// Sample times (s).
-    pub times: Vec<f64>,
-    /// Column labels.
-    pub labels: Vec<String>,
-    /// Columns.
-    pub columns: Vec<Vec<f64>>,
-    /// Tank data (none for a dam break).
-    pub tank: Option<TankInfo>,
-    /// Failure message, if the run stopped early.
-    pub failure: Option<String>,
-    /// After a failure: the snapshot of the last state that passed the checks (the last gauge
-    /// sample), its time (s) and file.
-    pub last_good: Option<(f64, String)>,
-    /// Stopped by Ctrl-C or SIGTERM at this time (s), a checkpoint written.
-    pub interrupted: Option<f64>,
 }
 
 /// The fields of a particle state that a VTK snapshot shows, copied at each gauge sample so
@@ -141,32 +100,6 @@ where
         .collect();
     let bytes = checkpoint::encode(record, counters, rec.times(), &cols, &state);
     out.write(checkpoint::FILE, |w| Ok(w.write_all(&bytes)?))
-}
-
-/// The case's solver options on a builder (the run's, and the check's of
-/// [`crate::preflight`]): viscosity, diffusion, CFL, wall condition, shifting.
-pub fn configure<const D: usize, K, V, I, F, T>(
-    builder: SolverBuilder<D, K, V, I, F, T>,
-    plan: &Plan,
-    v: V,
-    f: F,
-) -> SolverBuilder<D, K, V, I, F, T>
-where
-    T: Real,
-    K: Kernel,
-    V: Viscosity + Default,
-    I: Integrator + Default,
-    F: DensityDiffusion + Default,
-{
-    let builder = builder
-        .viscosity(v)
-        .diffusion(f)
-        .cfl(plan.cfl)
-        .boundary(plan.boundary);
-    match plan.shifting {
-        Some(s) => builder.shifting(s),
-        None => builder,
-    }
 }
 
 impl Runner for Simulate<'_> {

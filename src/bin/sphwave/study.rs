@@ -3,11 +3,12 @@
 //! validated and sized (nothing built) before the first run, so a bad value writes nothing.
 
 use crate::case::Case;
+use crate::cli::Cli;
 use crate::error::CliError;
+use crate::load::check;
 use crate::output::OutDir;
 use crate::run::run_plan;
 use crate::validate::Plan;
-use crate::{Cli, check};
 use std::io::Write;
 use std::path::Path;
 

@@ -1,0 +1,45 @@
+//! The result of one simulation, as `run` returns it and the plots and the analysis read it.
+
+use sphwave::wave::LinearWave;
+
+/// What the tank analysis needs.
+#[derive(Debug, Clone)]
+pub struct TankInfo {
+    /// Design wave.
+    pub wave: LinearWave,
+    /// Design height (m).
+    pub height: f64,
+    /// Phase-0 point of the target (m).
+    pub x_target: f64,
+    /// Gauge positions (m).
+    pub gauge_x: Vec<f64>,
+}
+
+/// The result of one simulation.
+pub struct SimOutput {
+    /// Particles (all kinds).
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Steps.
+    pub steps: u64,
+    /// Wall time in the solver (s).
+    pub wall_s: f64,
+    /// Particle-steps per second.
+    pub pss: f64,
+    /// Sample times (s).
+    pub times: Vec<f64>,
+    /// Column labels.
+    pub labels: Vec<String>,
+    /// Columns.
+    pub columns: Vec<Vec<f64>>,
+    /// Tank data (none for a dam break).
+    pub tank: Option<TankInfo>,
+    /// Failure message, if the run stopped early.
+    pub failure: Option<String>,
+    /// After a failure: the snapshot of the last state that passed the checks (the last gauge
+    /// sample), its time (s) and file.
+    pub last_good: Option<(f64, String)>,
+    /// Stopped by Ctrl-C or SIGTERM at this time (s), a checkpoint written.
+    pub interrupted: Option<f64>,
+}
