@@ -7,12 +7,14 @@
 //! - 3D: Wendland C2 + Symplectic + Fourtakas, viscosity {laminar, artificial} (2);
 //!
 //! each in f64, and in f32 (`numerics.precision`) the Wendland C2 + Symplectic ones (6 in 2D,
-//! 2 in 3D; [`f32_supported`]), 34 in all.
+//! 2 in 3D; [`f32_supported`](crate::validate::f32_supported)), 34 in all.
 //!
 //! Validation ([`crate::validate`]) rejects the other 3D combinations, and f32 in the
 //! combinations without an f32 build, naming the field.
 
-use crate::validate::{DiffName, Geometry, IntegName, KernelName, Plan, Precision, ViscName};
+use crate::validate::{
+    DiffName, Geometry, IntegName, KernelName, Plan, Precision, ViscName, f32_supported,
+};
 use sphwave::Real;
 use sphwave::integrator::{Integrator, Symplectic, Verlet};
 use sphwave::kernel::{CubicSpline, Kernel, WendlandC2};
@@ -153,14 +155,6 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
 /// ([`f32_supported`]; validation refuses `numerics.precision = "f32"` in the others).
 fn f32_build(plan: &Plan) -> bool {
     plan.precision == Precision::F32 && f32_supported(plan.kernel, plan.integ)
-}
-
-/// The combinations built in f32 as well as f64: Wendland C2 with Symplectic, every viscosity
-/// and diffusion (every case under `cases/` and all of 3D). The others (cubic spline, Verlet)
-/// are built in f64 only, which keeps the build time of the command within about 1.35 times
-/// that of f64 alone instead of twice.
-pub fn f32_supported(kernel: KernelName, integ: IntegName) -> bool {
-    kernel == KernelName::WendlandC2 && integ == IntegName::Symplectic
 }
 
 #[cfg(test)]

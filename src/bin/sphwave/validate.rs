@@ -363,6 +363,14 @@ fn check_combination(p: &mut Problems, dim: usize, plan: (KernelName, DiffName, 
     }
 }
 
+/// The combinations built in f32 as well as f64: Wendland C2 with Symplectic, every viscosity
+/// and diffusion (every case under `cases/` and all of 3D). The others (cubic spline, Verlet)
+/// are built in f64 only, which keeps the build time of the command within about 1.35 times
+/// that of f64 alone instead of twice.
+pub fn f32_supported(kernel: KernelName, integ: IntegName) -> bool {
+    kernel == KernelName::WendlandC2 && integ == IntegName::Symplectic
+}
+
 /// Checks a case. `base` is the case file's folder (for relative paths); `end_time` overrides
 /// the file's.
 pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan, Vec<String>> {
@@ -481,10 +489,10 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
     if let (Some(k), Some(d), Some(i)) = (kernel, diff, integ) {
         check_combination(&mut p, dim, (k, d, i));
     }
-    // f32 is built for some combinations only (`crate::dispatch::f32_supported`): asked for
+    // f32 is built for some combinations only ([`f32_supported`]): asked for
     // elsewhere it is an error; as the default there it means f64.
     let precision = match (precision, kernel, integ) {
-        (Some(Precision::F32), Some(k), Some(i)) if !crate::dispatch::f32_supported(k, i) => {
+        (Some(Precision::F32), Some(k), Some(i)) if !f32_supported(k, i) => {
             if n.precision.is_some() {
                 p.push(
                     "numerics.precision = \"f32\": built with numerics.kernel = \"wendland_c2\" \
