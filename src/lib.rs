@@ -5,18 +5,27 @@
 //! (`const D`), the scalar (`f32`/`f64`), the kernel and the physics options are type
 //! parameters, so one source tree serves 2D and 3D with no dynamic dispatch in the pair loop.
 //!
-//! Layers (each depends only on those above it):
-//! - [`real`], [`dim`], [`error`]: scalar trait, dimension, configuration errors;
-//! - [`kernel`]: smoothing kernels as zero-sized types and their per-step context;
-//! - [`neighbours`]: the cell-linked list;
-//! - [`lattice`]: particle lattices;
-//! - [`operators`]: the discrete SPH operators (interpolation, gradient, divergence, Laplacian);
-//! - [`particles`], [`physics`], [`integrator`]: particle storage, equation of state,
-//!   viscosity and density diffusion options, time integrators;
-//! - [`scene`], [`solver`]: scene builders and the generic solver `Solver<D, K, V, I, F, T>`;
-//! - [`wave`], [`spectral`]: wave theory, spectra, paddle signals and FFT analysis;
-//! - [`io`]: dependency-free output formats (VTK particle snapshots);
-//! - [`calibration`]: iterative paddle-signal calibration at a control point, the tank a black box.
+//! Layers (each depends only on those above it; doc links aside). Every public module is in
+//! one; `.ci/layers.py` checks the list against the `crate::` paths of the code.
+//! - [`real`], [`reference`]: the scalar trait; experimental and reference data;
+//! - [`dim`], [`error`]: vectors in the dimension `D`; configuration and simulation errors;
+//! - [`kernel`], [`particles`], [`lattice`], [`physics`], [`wave`]: smoothing kernels as
+//!   zero-sized types and their per-step context; particle storage; particle lattices;
+//!   equation of state, viscosity and density diffusion options; wave theory, spectra and
+//!   paddle signals;
+//! - [`neighbours`], [`integrator`], [`io`], [`spectral`]: cell-linked and Verlet neighbour
+//!   lists; time integrators; dependency-free output formats (VTK particle snapshots); FFT
+//!   analysis of sampled records;
+//! - [`operators`], [`probe`], [`calibration`]: the discrete SPH operators (interpolation,
+//!   gradient, divergence, Laplacian); free-surface, velocity and pressure gauges and their
+//!   recorder (reading the solver through [`probe::GaugeSource`]); iterative paddle-signal
+//!   calibration at a control point, the tank a black box;
+//! - [`convergence`], [`solver`]: convergence studies of the operators; the generic solver
+//!   `Solver<D, K, V, I, F, T>`;
+//! - [`scene`]: scene builders (fluid blocks on a lattice, walled tanks, the mDBC boundary
+//!   interface, the dam break) and their solver builders;
+//! - [`tank`]: the numerical wave tank (wavemaker, beach or damping zone, gauges, the
+//!   regular-wave analysis, the calibration flume).
 //!
 //! Each item names its source (author and year, with the equation where it matters); the full
 //! citations are in `docs/references.md`.
