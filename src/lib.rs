@@ -7,7 +7,7 @@
 //!
 //! Layers (each depends only on those above it; doc links aside). Every public module is in
 //! one; `.ci/layers.py` checks the list against the `crate::` paths of the code.
-//! - [`real`], [`reference`]: the scalar trait; experimental and reference data;
+//! - [`real`], [`reference`](mod@reference): the scalar trait; experimental and reference data;
 //! - [`dim`], [`error`]: vectors in the dimension `D`; configuration and simulation errors;
 //! - [`kernel`], [`particles`], [`lattice`], [`physics`], [`wave`]: smoothing kernels as
 //!   zero-sized types and their per-step context; particle storage; particle lattices;
