@@ -177,12 +177,13 @@ fn sigint_writes_a_checkpoint_exits_130_and_the_resumed_run_matches() {
         .unwrap();
     let mut err = String::new();
     let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-    // The line printed once the solver is built (the handler is installed before it).
+    // The line printed once the solver is built (`N particles (M fluid), 2D, dp = ...`; the
+    // handler is installed before it), not the size estimate printed before the handler.
     for line in lines.by_ref() {
         let line = line.unwrap();
         err.push_str(&line);
         err.push('\n');
-        if line.contains(" fluid), ") {
+        if line.contains(" fluid), ") && line.contains("D, dp = ") {
             let k = Command::new("kill")
                 .args(["-INT", &child.id().to_string()])
                 .status()
