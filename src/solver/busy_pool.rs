@@ -31,23 +31,29 @@ thread_local! {
 /// another solver's step of the same pool) returns at once: it never waits on the step it
 /// would be holding up.
 pub(crate) fn run_with_helpers<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if IN_STEP.with(Cell::get) {
+        // A step inside a step (a helper's thread): no helpers of its own.
+        return f();
+    }
     let done = AtomicBool::new(false);
-    let done = &done;
-    rayon::scope(|s| {
-        if IN_STEP.with(Cell::get) {
-            // A step inside a step (a helper's thread): no helpers of its own.
-            return f();
-        }
-        let helpers = rayon::current_num_threads().saturating_sub(1);
-        for _ in 0..helpers {
-            s.spawn(move |_| help_until(done));
-        }
+    let step = || {
         IN_STEP.with(|c| c.set(true));
         let r = f();
         IN_STEP.with(|c| c.set(false));
         done.store(true, Ordering::Release);
         r
-    })
+    };
+    // `rayon::join` keeps its jobs on the stack: no allocation per step.
+    let helpers = rayon::current_num_threads().saturating_sub(1);
+    with_helpers(helpers, &done, step)
+}
+
+/// Runs `step` with `n` helper jobs offered to the pool beside it (nested joins).
+fn with_helpers<R: Send>(n: usize, done: &AtomicBool, step: impl FnOnce() -> R + Send) -> R {
+    if n == 0 {
+        return step();
+    }
+    rayon::join(|| with_helpers(n - 1, done, step), || help_until(done)).0
 }
 
 /// The largest piece (particles) into which a parallel loop over `n` particles with uneven
