@@ -58,15 +58,25 @@ pub enum Command {
         /// Case files (TOML); none: the built-in default case.
         cases: Vec<PathBuf>,
     },
-    /// Run the cartesian product of parameter variations of a case.
+    /// Run the cartesian product of parameter variations of a case; or write it as a Slurm job
+    /// array (--emit slurm DIR), or gather the rows of one that ran (--collect DIR).
     Study {
-        /// Case file (TOML).
-        case: PathBuf,
+        /// Case file (TOML); required unless --collect.
+        case: Option<PathBuf>,
         /// `KEY=V1,V2,...` with KEY one of dp, coefh, coefsound, cfl, T (period), H (height),
         /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta, precision;
         /// repeatable.
         #[arg(long)]
         vary: Vec<String>,
+        /// `slurm DIR`: instead of running the rows, write DIR/rows/<row>.toml (one complete
+        /// case per row), DIR/rows.txt and the job array DIR/study.sbatch (submit with
+        /// `sbatch DIR/study.sbatch`); see docs/scheduler.md.
+        #[arg(long, num_args = 2, value_names = ["FORMAT", "DIR"])]
+        emit: Option<Vec<String>>,
+        /// DIR/study.csv, speed_error.png and summary.json of the finished rows of a study
+        /// written with --emit slurm DIR; exit code 3 (the rows named) if some did not finish.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["case", "vary", "emit"])]
+        collect: Option<PathBuf>,
     },
     /// Calibrate the paddle signal at the case's control point.
     Calibrate {

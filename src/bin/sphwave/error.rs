@@ -1,5 +1,6 @@
 //! The command's errors and their exit codes: 2 for anything the user must fix in the case or
-//! the command line (nothing has been written then), 1 for a run that failed.
+//! the command line (nothing has been written then), 1 for a run that failed, 3 for a collect
+//! that found rows of a study not finished.
 
 /// An error of the command.
 #[derive(Debug)]
@@ -18,6 +19,9 @@ pub enum CliError {
     /// Stopped by Ctrl-C or SIGTERM, a checkpoint written; the message says how to resume
     /// (exit code 130).
     Interrupted(String),
+    /// `study --collect`: rows not finished, listed in the message and in the summary, which
+    /// has been written for the rows that finished (exit code 3).
+    Incomplete(String),
 }
 
 impl CliError {
@@ -30,6 +34,7 @@ impl CliError {
         match self {
             CliError::Case(_) | CliError::Usage(_) => 2,
             CliError::Interrupted(_) => crate::interrupt::EXIT_CODE,
+            CliError::Incomplete(_) => crate::collect::INCOMPLETE,
             _ => 1,
         }
     }
@@ -55,7 +60,7 @@ impl std::fmt::Display for CliError {
             }
             CliError::Usage(m) => writeln!(f, "{m}"),
             CliError::Io(m) => writeln!(f, "output error: {m}"),
-            CliError::Interrupted(m) => writeln!(f, "{m}"),
+            CliError::Interrupted(m) | CliError::Incomplete(m) => writeln!(f, "{m}"),
         }
     }
 }

@@ -6,6 +6,8 @@
 //! sphwave resume OUT [--end-time T]            # continue the run in OUT
 //! sphwave validate CASE...      # check case files, write nothing
 //! sphwave study CASE --vary dp=0.02,0.015 --vary coefh=1.2,1.5
+//! sphwave study CASE --vary dp=0.02,0.015 --emit slurm DIR   # a Slurm job array, one task a row
+//! sphwave study --collect DIR   # study.csv of the rows that ran
 //! sphwave calibrate CASE
 //! sphwave case --print          # the default case, to start one's own
 //! ```
@@ -17,12 +19,14 @@
 //! Ctrl-C or SIGTERM during `run` or `resume` stops after the current step, writes a
 //! checkpoint and the outputs so far, and says how to resume.
 //! Exit codes: 0 success, 2 case/validation/usage error (nothing written), 1 a simulation
-//! failure or an output error, 130 interrupted (a checkpoint written).
+//! failure or an output error, 3 `study --collect` found rows not finished (the others
+//! collected), 130 interrupted (a checkpoint written).
 
 mod calibrate;
 mod case;
 mod checkpoint;
 mod cli;
+mod collect;
 mod commands;
 mod configure;
 mod dispatch;
@@ -35,6 +39,7 @@ mod plots;
 mod preflight;
 mod progress;
 mod run;
+mod scheduler;
 mod sim_output;
 mod study;
 mod validate;
@@ -84,10 +89,26 @@ fn command(cli: &Cli) -> Result<(), CliError> {
             checkpoint_interval,
         } => commands::run_case(cli, case.as_deref(), *checkpoint_interval, opts),
         Command::Resume { dir } => commands::resume_run(cli, dir, opts),
-        Command::Study { case, vary } => {
+        Command::Study {
+            collect: Some(dir), ..
+        } => collect::collect(dir, cli),
+        Command::Study {
+            case: Some(case),
+            vary,
+            emit,
+            collect: None,
+        } => {
             let (c, base, stem) = load(Some(case))?;
-            study::study(&c, &base, &stem, vary, cli, &opts)
+            match emit {
+                Some(e) => scheduler::emit(&c, case, &base, &stem, vary, e, cli),
+                None => study::study(&c, &base, &stem, vary, cli, &opts),
+            }
         }
+        Command::Study { case: None, .. } => Err(CliError::Usage(
+            "study: no CASE: `sphwave study CASE --vary KEY=V1,V2 [--emit slurm DIR]` runs (or \
+             emits) a study, `sphwave study --collect DIR` gathers an emitted one"
+                .into(),
+        )),
         Command::Calibrate { case } => {
             let (c, base, _) = load(Some(case))?;
             let (plan, est) = check(&c, &base, cli)?;
@@ -111,8 +132,10 @@ fn main() -> ExitCode {
         Err(e) => {
             eprint!("sphwave: {e}");
             // `validate --json` has printed its problems in its own summary.
-            let reported = matches!(e, CliError::Reported(_) | CliError::Interrupted(_))
-                || matches!(cli.command, Command::Validate { .. });
+            let reported = matches!(
+                e,
+                CliError::Reported(_) | CliError::Interrupted(_) | CliError::Incomplete(_)
+            ) || matches!(cli.command, Command::Validate { .. });
             if cli.json && !reported {
                 let msgs = match &e {
                     CliError::Case(v) => v.clone(),

@@ -1,6 +1,9 @@
 //! `sphwave study`: the cartesian product of `--vary KEY=V1,V2` over a case, one run each
 //! under `--out/<variant>/`, then `study.csv` and `speed_error.png`. Every variant is
 //! validated and sized (nothing built) before the first run, so a bad value writes nothing.
+//! The variants ([`variants`]), the rows of `study.csv` ([`Row`]) and the study's files
+//! ([`write_outputs`]) are shared with `--emit slurm` ([`crate::scheduler`]) and `--collect`
+//! ([`crate::collect`]).
 
 use crate::case::Case;
 use crate::cli::Cli;
@@ -9,6 +12,7 @@ use crate::load::check;
 use crate::output::OutDir;
 use crate::run::run_plan;
 use crate::validate::Plan;
+use serde_json::Value;
 use std::io::Write;
 use std::path::Path;
 
@@ -101,17 +105,26 @@ fn set(c: &mut Case, key: &str, val: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Runs the study.
-pub fn study(
+/// One variant of a study: the case with the varied values set, checked and sized.
+pub struct Variant {
+    /// `<stem>_<key><value>...`: the run folder and the `case` column of `study.csv`.
+    pub name: String,
+    /// The case with the varied values substituted and `name` set to the variant's.
+    pub case: Case,
+    /// The checked plan.
+    pub plan: Plan,
+}
+
+/// The variants of the cartesian product of `vary` over `case` (first axis slowest), each
+/// validated and sized as a run of it would be; every problem of every variant at once.
+pub fn variants(
     case: &Case,
     base: &Path,
     stem: &str,
     vary: &[String],
     cli: &Cli,
-    opts: &crate::run::RunOpts,
-) -> Result<(), CliError> {
+) -> Result<Vec<Variant>, CliError> {
     let axes = parse_vary(vary)?;
-    // The cartesian product, first axis slowest.
     let mut combos: Vec<Vec<(String, String)>> = vec![Vec::new()];
     for (k, vals) in &axes {
         combos = combos
@@ -125,7 +138,7 @@ pub fn study(
             })
             .collect();
     }
-    let mut plans: Vec<(String, Plan)> = Vec::new();
+    let mut out = Vec::new();
     let mut problems = Vec::new();
     for combo in &combos {
         let mut c = case.clone();
@@ -138,13 +151,17 @@ pub fn study(
         }
         c.name = Some(name.clone());
         match check(&c, base, cli) {
-            Ok((p, _)) => {
+            Ok((plan, _)) => {
                 if !cli.quiet {
-                    for w in &p.warnings {
+                    for w in &plan.warnings {
                         eprintln!("{name}: warning: {w}");
                     }
                 }
-                plans.push((name, p))
+                out.push(Variant {
+                    name,
+                    case: c,
+                    plan,
+                })
             }
             Err(CliError::Case(v)) => {
                 problems.extend(v.into_iter().map(|m| format!("{name}: {m}")))
@@ -152,72 +169,159 @@ pub fn study(
             Err(e) => problems.push(format!("{name}: {e}")),
         }
     }
-    if !problems.is_empty() {
-        return Err(CliError::Case(problems));
+    if problems.is_empty() {
+        Ok(out)
+    } else {
+        Err(CliError::Case(problems))
     }
-    let mut root = OutDir::new(&cli.out);
-    root.prepare(cli.force)?;
-    let mut rows = Vec::new();
-    let mut summaries = Vec::new();
-    let mut failed = None;
-    for (name, plan) in &plans {
-        let mut out = OutDir::new(cli.out.join(name));
-        let (summary, sim) = run_plan(plan, &mut out, opts)?;
-        if !cli.quiet && !cli.json {
-            crate::run::print_summary(&summary, &out.root);
-        }
-        let rep = crate::run::analyse(plan, &sim).ok();
+}
+
+/// The analysis of one gauge, as `analysis.csv` has it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaugeResult {
+    /// Position (design wavelengths from the paddle).
+    pub x_over_lambda: f64,
+    /// First-harmonic amplitude over the Airy target.
+    pub amp_ratio: f64,
+    /// Phase error (rad).
+    pub phase_error: f64,
+}
+
+/// One row of `study.csv` and its point of the speed-against-error plot.
+pub struct Row {
+    /// The variant's name.
+    pub name: String,
+    /// The line of `study.csv` (without the newline).
+    pub line: String,
+    /// Particle-steps per second.
+    pub pss: f64,
+    /// `|amplitude ratio - 1|` at 1.5 wavelengths (NaN without an analysis).
+    pub error: f64,
+    /// The run's JSON summary.
+    pub summary: Value,
+}
+
+/// The header of `study.csv`; `wall_s` and `particle_steps_per_s` are the run's timings, the
+/// other columns are the case's and the run's numbers.
+pub const CSV_HEADER: &str = "case,T,H,depth,dp,coefh,coefsound,particles,steps,wall_s,particle_steps_per_s,amp_ratio_1_5L,phase_err_1_5L,amp_ratio_3L,phase_err_3L,precision";
+
+impl Row {
+    /// The row of the run `name` of `plan`: `particles`, `steps`, `wall_s`, `pss` from the run,
+    /// `gauges` its analysis (empty: none), `summary` its JSON summary.
+    pub fn new(
+        name: &str,
+        plan: &Plan,
+        (particles, steps, wall_s, pss): (u64, u64, f64, f64),
+        gauges: &[GaugeResult],
+        summary: Value,
+    ) -> Self {
         let at = |x: f64| -> (f64, f64) {
-            rep.as_ref()
-                .and_then(|r| r.iter().find(|g| (g.x_over_lambda - x).abs() < 0.02))
+            gauges
+                .iter()
+                .find(|g| (g.x_over_lambda - x).abs() < 0.02)
                 .map_or((f64::NAN, f64::NAN), |g| (g.amp_ratio, g.phase_error))
         };
         let (a15, p15) = at(1.5);
         let (a3, p3) = at(3.0);
-        rows.push(format!(
-            "{name},{},{},{},{},{},{},{},{},{},{},{a15},{p15},{a3},{p3},{}",
+        let line = format!(
+            "{name},{},{},{},{},{},{},{particles},{steps},{wall_s},{pss},{a15},{p15},{a3},{p3},{}",
             plan.period,
             plan.height,
             plan.depth,
             plan.dp,
             plan.coefh,
             plan.coefsound,
-            sim.particles,
-            sim.steps,
-            sim.wall_s,
-            sim.pss,
             plan.precision.name()
-        ));
+        );
+        Self {
+            name: name.to_string(),
+            line,
+            pss,
+            error: (a15 - 1.0).abs(),
+            summary,
+        }
+    }
+}
+
+/// Writes `study.csv`, `speed_error.png` and `summary.json` of `rows` into `root`; `fields`
+/// go into the summary besides `runs` and `files` (which also lists `root.files` as they are
+/// on entry). Returns the summary.
+pub fn write_outputs(
+    root: &mut OutDir,
+    rows: &[Row],
+    fields: serde_json::Map<String, Value>,
+) -> Result<Value, CliError> {
+    root.write("study.csv", |w| {
+        writeln!(w, "{CSV_HEADER}")?;
+        for r in rows {
+            writeln!(w, "{}", r.line)?;
+        }
+        Ok(())
+    })?;
+    let pts: Vec<(String, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.name.clone(), r.pss, r.error))
+        .collect();
+    crate::plots::speed_error(root, &pts)?;
+    root.files.push(root.root.join("summary.json"));
+    let mut summary = serde_json::json!({
+        "runs": rows.iter().map(|r| r.summary.clone()).collect::<Vec<_>>(),
+        "files": root.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+    });
+    summary
+        .as_object_mut()
+        .expect("a JSON object")
+        .extend(fields);
+    root.files.pop();
+    crate::run::write_summary(root, &summary)?;
+    Ok(summary)
+}
+
+/// Runs the study.
+pub fn study(
+    case: &Case,
+    base: &Path,
+    stem: &str,
+    vary: &[String],
+    cli: &Cli,
+    opts: &crate::run::RunOpts,
+) -> Result<(), CliError> {
+    let variants = variants(case, base, stem, vary, cli)?;
+    let mut root = OutDir::new(&cli.out);
+    root.prepare(cli.force)?;
+    let mut rows = Vec::new();
+    let mut failed = None;
+    for Variant { name, plan, .. } in &variants {
+        let mut out = OutDir::new(cli.out.join(name));
+        let (summary, sim) = run_plan(plan, &mut out, opts)?;
+        if !cli.quiet && !cli.json {
+            crate::run::print_summary(&summary, &out.root);
+        }
+        let gauges: Vec<GaugeResult> = crate::run::analyse(plan, &sim)
+            .map(|rep| {
+                rep.iter()
+                    .map(|g| GaugeResult {
+                        x_over_lambda: g.x_over_lambda,
+                        amp_ratio: g.amp_ratio,
+                        phase_error: g.phase_error,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let counts = (sim.particles as u64, sim.steps, sim.wall_s, sim.pss);
+        rows.push(Row::new(name, plan, counts, &gauges, summary));
         if failed.is_none() {
             failed = sim.failure.as_ref().map(|f| format!("{name}: {f}"));
         }
         root.files.extend(out.files);
-        summaries.push((name.clone(), sim.pss, (a15 - 1.0).abs(), summary));
     }
-    root.write("study.csv", |w| {
-        writeln!(
-            w,
-            "case,T,H,depth,dp,coefh,coefsound,particles,steps,wall_s,particle_steps_per_s,amp_ratio_1_5L,phase_err_1_5L,amp_ratio_3L,phase_err_3L,precision"
-        )?;
-        for r in &rows {
-            writeln!(w, "{r}")?;
-        }
-        Ok(())
-    })?;
-    let pts: Vec<(String, f64, f64)> = summaries
-        .iter()
-        .map(|(n, s, e, _)| (n.clone(), *s, *e))
-        .collect();
-    crate::plots::speed_error(&mut root, &pts)?;
-    root.files.push(root.root.join("summary.json"));
-    let summary = serde_json::json!({
-        "runs": summaries.iter().map(|s| s.3.clone()).collect::<Vec<_>>(),
-        "files": root.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
-        "failure": failed,
-        "exit_code": if failed.is_some() { 1 } else { 0 },
-    });
-    root.files.pop();
-    crate::run::write_summary(&mut root, &summary)?;
+    let mut fields = serde_json::Map::new();
+    fields.insert("failure".into(), serde_json::json!(failed));
+    fields.insert(
+        "exit_code".into(),
+        serde_json::json!(if failed.is_some() { 1 } else { 0 }),
+    );
+    let summary = write_outputs(&mut root, &rows, fields)?;
     root.finish();
     if cli.json {
         println!("{summary}");
