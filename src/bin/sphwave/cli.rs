@@ -68,7 +68,7 @@ pub enum Command {
         /// repeatable.
         #[arg(long)]
         vary: Vec<String>,
-        /// `slurm DIR`: instead of running the rows, write DIR/rows/<row>.toml (one complete
+        /// `slurm DIR`: instead of running the rows, write DIR/rows/ROW.toml (one complete
         /// case per row), DIR/rows.txt and the job array DIR/study.sbatch (submit with
         /// `sbatch DIR/study.sbatch`); see docs/scheduler.md.
         #[arg(long, num_args = 2, value_names = ["FORMAT", "DIR"])]

@@ -16,20 +16,17 @@
 //! - `interrupted`: stopped by SIGTERM (e.g. at the job's time limit) with a checkpoint:
 //!   `sphwave resume DIR/runs/<row>` continues it.
 //!
-//! The exit code is 0 when every row finished, [`INCOMPLETE`] otherwise (the files are written
+//! The exit code is 0 when every row finished, [`INCOMPLETE`] (3) otherwise (the files are written
 //! for the rows that finished either way; collecting again after rerunning the others
 //! replaces them).
 
 use crate::cli::Cli;
-use crate::error::CliError;
+use crate::error::{CliError, INCOMPLETE};
 use crate::output::OutDir;
 use crate::scheduler::safe_name;
 use crate::study::{GaugeResult, Row, write_outputs};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
-
-/// The exit code of a collect that found rows not finished.
-pub const INCOMPLETE: u8 = 3;
 
 /// A row that did not finish.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,6 +2,9 @@
 //! the command line (nothing has been written then), 1 for a run that failed, 3 for a collect
 //! that found rows of a study not finished.
 
+/// The exit code of `study --collect` when rows of the study did not finish.
+pub const INCOMPLETE: u8 = 3;
+
 /// An error of the command.
 #[derive(Debug)]
 pub enum CliError {
@@ -34,7 +37,7 @@ impl CliError {
         match self {
             CliError::Case(_) | CliError::Usage(_) => 2,
             CliError::Interrupted(_) => crate::interrupt::EXIT_CODE,
-            CliError::Incomplete(_) => crate::collect::INCOMPLETE,
+            CliError::Incomplete(_) => INCOMPLETE,
             _ => 1,
         }
     }
