@@ -313,6 +313,18 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
         ("numerics", "boundary", "\"ghost\"", &["numerics.boundary"]),
         (
             "numerics",
+            "pressure_gradient",
+            "\"ncpress\"",
+            &["numerics.pressure_gradient = \"ncpress\"", "corrected"],
+        ),
+        (
+            "numerics",
+            "shifting_surface",
+            "\"tangential\"",
+            &["numerics.shifting_surface: not used"],
+        ),
+        (
+            "numerics",
             "shifting_coefficient",
             "3",
             &["numerics.shifting_coefficient: not used"],

@@ -1,6 +1,6 @@
 //! The pair loop's run-time-selected vector code paths (AVX-512F, AVX2, baseline) compute
 //! bitwise identical results: a short 2D dam break and a 3D box run on every path this CPU
-//! can run, and every particle's position, velocity and density (matched by id) must equal
+//! can run (with the conservative and the corrected pressure gradient), and every particle's position, velocity and density (matched by id) must equal
 //! the baseline path's as raw floats. The paths run and the ones this CPU lacks are printed
 //! (`--nocapture`); on a CPU with the baseline path only the test compares nothing and says
 //! so.
@@ -9,13 +9,14 @@ use sphwave::Real;
 use sphwave::physics::{Artificial, Fourtakas, Tait};
 use sphwave::scene::Tank;
 use sphwave::solver::presets::DualSphysics;
-use sphwave::solver::{SimdPath, SolverBuilder, set_simd_path, simd_path};
+use sphwave::solver::{PressureGradient, SimdPath, SolverBuilder, set_simd_path, simd_path};
 
 fn run<T: Real, const D: usize>(
     inner: [f64; D],
     fluid: [f64; D],
     dp: f64,
     steps: usize,
+    form: PressureGradient,
 ) -> Vec<(u32, Vec<T>)> {
     let g = 9.81;
     let eos = Tait::from_coefsound(20.0, g, fluid[D - 1], 1000.0, 7.0).unwrap();
@@ -30,6 +31,7 @@ fn run<T: Real, const D: usize>(
         .gravity(grav)
         .viscosity(Artificial::new(0.05, 1.0).unwrap())
         .diffusion(Fourtakas::new(0.1).unwrap())
+        .pressure_gradient(form)
         .build()
         .unwrap();
     for _ in 0..steps {
@@ -53,10 +55,11 @@ fn compare<T: Real, const D: usize>(
     fluid: [f64; D],
     dp: f64,
     steps: usize,
+    form: PressureGradient,
 ) -> Vec<SimdPath> {
     set_simd_path(Some(SimdPath::Baseline)).unwrap();
     assert_eq!(simd_path(), SimdPath::Baseline);
-    let base = run::<T, D>(inner, fluid, dp, steps);
+    let base = run::<T, D>(inner, fluid, dp, steps, form);
     let mut compared = Vec::new();
     for path in SimdPath::available() {
         if path == SimdPath::Baseline {
@@ -64,7 +67,7 @@ fn compare<T: Real, const D: usize>(
         }
         set_simd_path(Some(path)).unwrap();
         assert_eq!(simd_path(), path);
-        let out = run::<T, D>(inner, fluid, dp, steps);
+        let out = run::<T, D>(inner, fluid, dp, steps, form);
         let differing = out.iter().zip(&base).filter(|(a, b)| a != b).count();
         assert_eq!(
             differing,
@@ -87,18 +90,28 @@ fn vector_paths_are_bitwise_identical() {
         .filter(|p| !p.is_available())
         .map(|p| p.name())
         .collect();
+    let cons = PressureGradient::Conservative;
+    let corr = PressureGradient::Corrected;
     for (case, compared) in [
         (
             "2D f32",
-            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150),
+            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons),
         ),
         (
             "2D f64",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons),
+        ),
+        (
+            "2D f64, corrected pressure gradient",
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, corr),
         ),
         (
             "3D f32",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons),
+        ),
+        (
+            "3D f32, corrected pressure gradient",
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, corr),
         ),
     ] {
         let names: Vec<&str> = compared.iter().map(|p| p.name()).collect();

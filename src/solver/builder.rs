@@ -1,6 +1,6 @@
 //! Building a [`Solver`]: parameters, validation, buffers.
 
-use super::{BoundaryMethod, DampingZone, Motion, RunStats, Shifting, Solver};
+use super::{BoundaryMethod, DampingZone, Motion, PressureGradient, RunStats, Shifting, Solver};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::integrator::Integrator;
@@ -47,6 +47,7 @@ pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
     boundary: BoundaryMethod,
     damping: Vec<DampingZone>,
     shifting: Option<Shifting>,
+    pressure_gradient: PressureGradient,
     skin: f64,
     _k: std::marker::PhantomData<K>,
 }
@@ -83,6 +84,7 @@ impl<
             boundary: BoundaryMethod::Dbc,
             damping: Vec::new(),
             shifting: None,
+            pressure_gradient: PressureGradient::Conservative,
             skin: DEFAULT_SKIN,
             _k: std::marker::PhantomData,
         }
@@ -143,6 +145,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Adds a damping zone along the first axis (DualSPHysics `JDsDamping.cpp`; Nunziata 2025, eq. 4.4).
     pub fn damping(mut self, zone: DampingZone) -> Self {
         self.damping.push(zone);
+        self
+    }
+
+    /// The pressure-gradient form of the momentum equation (default
+    /// [`PressureGradient::Conservative`]; `solver/pressure_gradient.rs`).
+    pub fn pressure_gradient(mut self, form: PressureGradient) -> Self {
+        self.pressure_gradient = form;
         self
     }
 
@@ -372,6 +381,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             motions: self.motions,
             damping: self.damping,
             boundary: self.boundary,
+            pressure_gradient: self.pressure_gradient,
+            shepard: if self.pressure_gradient == PressureGradient::Corrected {
+                vec![T::zero(); n]
+            } else {
+                Vec::new()
+            },
             mdbc_rho: if mdbc { vec![T::zero(); n] } else { Vec::new() },
             vel_int: if mdbc {
                 vec![Vector::<T, D>::zeros(); n]

@@ -8,7 +8,10 @@
 //! - momentum (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30, eq. 3.3 with the artificial
 //!   viscosity of eq. 4.1; DualSPHysics, Dominguez et al. 2022, Comput. Part. Mech. 9, eq. 7):
 //!   `dv_a/dt = -sum_b m_b (P_a + P_b)/(rho_a rho_b) grad W_ab + viscous term` (gravity is
-//!   added by the integrator);
+//!   added by the integrator); under [`PressureGradient::Corrected`] interior particles take
+//!   the kernel-gradient-corrected `(P_b - P_a)` form instead (`solver/pressure_gradient.rs`:
+//!   the pair loop sums both forms and the correction matrix, the choice is made per particle
+//!   at the end);
 //! - continuity (Dominguez et al. 2022, eq. 9, in DualSPHysics's `JSphCpu.cpp` form):
 //!   `drho_a/dt = sum_b m_b v_ab . grad W_ab rho_a/rho_b + D_a`, with the diffusion `D_a` over
 //!   fluid neighbours only;
@@ -47,6 +50,8 @@ use crate::physics::{DensityDiffusion, Pair, PairEnv, Tait, Viscosity};
 use crate::real::Real;
 use rayon::prelude::*;
 
+use super::pressure_gradient::{self as pg, PressureGradient};
+
 /// Pairs evaluated together in the SIMD-friendly inner loop.
 pub const LANES: usize = 8;
 /// Capacity of the per-particle candidate batch (a multiple of [`LANES`]); a particle with
@@ -76,6 +81,11 @@ pub(crate) struct Derived<'a, T: Real, const D: usize> {
     pub rec: &'a [T],
     pub boundary_continuity: bool,
     pub visc_vel: Option<&'a [Vector<T, D>]>,
+    /// The pressure-gradient form of the fluid's momentum equation.
+    pub pressure_gradient: PressureGradient,
+    /// Under [`PressureGradient::Corrected`], every particle's Shepard sum ([`shepard_sums`];
+    /// empty otherwise).
+    pub shepard: &'a [T],
 }
 
 /// What [`pack_records`] reads of each particle.
@@ -126,19 +136,73 @@ pub(crate) fn pack_records<T: Real, const D: usize>(
         });
 }
 
+/// Every fluid particle's Shepard sum `S_a = V_a W(0) + sum_b V_b W_ab` (`V = m / rho`, from
+/// the records, so that a switched-off mDBC particle counts for nothing; fluid and boundary
+/// neighbours) into `shepard`; boundary particles get 1, the value of a full support. One
+/// parallel pass, each particle's sum in its list order.
+pub(crate) fn shepard_sums<T: Real, K: Kernel, const D: usize>(
+    kernel: &KernelContext<T, K, D>,
+    list: &NeighbourList<T, D>,
+    rec: &[T],
+    kind: &[ParticleKind],
+    shepard: &mut [T],
+) {
+    let s = record_len(D);
+    let period = *list.period();
+    let r2max = kernel.support_radius_sq();
+    let w0 = kernel.w(T::zero());
+    shepard
+        .par_iter_mut()
+        .with_max_len(super::busy_pool::piece_len(kind.len()))
+        .enumerate()
+        .for_each(|(a, sa)| {
+            if kind[a].is_boundary() {
+                *sa = T::one();
+                return;
+            }
+            let own = &rec[a * s..(a + 1) * s];
+            let mut sum = own[2 * D + 2] / own[2 * D] * w0;
+            for b in list.neighbours(a) {
+                let rb = &rec[b * s..(b + 1) * s];
+                let (_, r2) = separation::<T, D>(&period, own, rb);
+                if r2 < r2max {
+                    sum += rb[2 * D + 2] / rb[2 * D] * kernel.w(r2.sqrt());
+                }
+            }
+            *sa = sum;
+        });
+}
+
 /// The candidate records of one particle, copied into a local buffer.
 struct Batch<T: Real> {
     rec: [T; CAP * REC_MAX],
     /// The candidates' viscous velocities ([`Derived::visc_vel`]), `D` per candidate.
     vt: [T; CAP * 3],
+    /// The candidates' Shepard sums ([`Derived::shepard`], corrected pressure gradient).
+    sh: [T; CAP],
 }
 
 /// Lane-wise partial sums of one particle.
 struct Sums<T: Real, const D: usize> {
+    /// The acceleration; with the corrected pressure gradient its viscous part only.
     acc: [[T; LANES]; D],
     drho: [T; LANES],
     vmax: [T; LANES],
     count: [T; LANES],
+    /// The corrected pressure gradient's sums (left at zero otherwise).
+    nc: CorrectedSums<T, D>,
+}
+
+/// Lane-wise sums of the corrected pressure gradient ([`PressureGradient::Corrected`]).
+struct CorrectedSums<T: Real, const D: usize> {
+    /// The conservative pressure term `-m_b (P_a + P_b)/(rho_a rho_b) grad W_ab`.
+    sym: [[T; LANES]; D],
+    /// `-(1/rho_a) V_b (P_b - P_a) grad W_ab`.
+    asym: [[T; LANES]; D],
+    /// `L_a = -sum_b V_b r_ab (x) grad W_ab`, upper triangle ([`pg::sym_index`]).
+    l: [[T; LANES]; 6],
+    /// The least Shepard sum of the neighbours within the support (1 in an empty lane).
+    min_shepard: [T; LANES],
 }
 
 impl<T: Real, const D: usize> Sums<T, D> {
@@ -148,6 +212,12 @@ impl<T: Real, const D: usize> Sums<T, D> {
             drho: [T::zero(); LANES],
             vmax: [T::zero(); LANES],
             count: [T::zero(); LANES],
+            nc: CorrectedSums {
+                sym: [[T::zero(); LANES]; D],
+                asym: [[T::zero(); LANES]; D],
+                l: [[T::zero(); LANES]; 6],
+                min_shepard: [T::one(); LANES],
+            },
         }
     }
 }
@@ -162,6 +232,8 @@ struct Ctx<'a, T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     rec: &'a [T],
     visc_vel: Option<&'a [Vector<T, D>]>,
     kind: &'a [ParticleKind],
+    corrected: bool,
+    shepard: &'a [T],
 }
 
 /// Runs one interaction pass over all particles of the given kinds.
@@ -185,6 +257,8 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         rec: derived.rec,
         visc_vel: derived.visc_vel,
         kind,
+        corrected: derived.pressure_gradient == PressureGradient::Corrected,
+        shepard: derived.shepard,
     };
     let skip_boundary = !derived.boundary_continuity;
     out.acc
@@ -198,6 +272,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
             || Batch::<T> {
                 rec: [T::zero(); CAP * REC_MAX],
                 vt: [T::zero(); CAP * 3],
+                sh: [T::zero(); CAP],
             },
             |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
                 if skip_boundary && kind[a].is_boundary() {
@@ -253,6 +328,9 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
                     batch.vt[len * D + k] = vt[b][k];
                 }
             }
+            if c.corrected {
+                batch.sh[len] = c.shepard[b];
+            }
             len += 1;
         }
         if len == 0 {
@@ -266,12 +344,24 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
                     batch.vt[i * D + k] = vt[a][k];
                 }
             }
+            if c.corrected {
+                batch.sh[i] = T::one();
+            }
         }
         if c.kind[a].is_fluid() {
-            match c.visc_vel {
-                None => fluid_pairs::<T, K, V, F, D, false>(c, batch, padded, len, own, &mut sums),
-                Some(_) => {
-                    fluid_pairs::<T, K, V, F, D, true>(c, batch, padded, len, own, &mut sums)
+            let sm = &mut sums;
+            match (c.visc_vel.is_some(), c.corrected) {
+                (false, false) => {
+                    fluid_pairs::<T, K, V, F, D, false, false>(c, batch, padded, len, own, sm)
+                }
+                (true, false) => {
+                    fluid_pairs::<T, K, V, F, D, true, false>(c, batch, padded, len, own, sm)
+                }
+                (false, true) => {
+                    fluid_pairs::<T, K, V, F, D, false, true>(c, batch, padded, len, own, sm)
+                }
+                (true, true) => {
+                    fluid_pairs::<T, K, V, F, D, true, true>(c, batch, padded, len, own, sm)
                 }
             }
         } else {
@@ -290,7 +380,65 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         vmax = vmax.max(sums.vmax[l]);
         count += sums.count[l];
     }
+    if c.corrected && c.kind[a].is_fluid() {
+        let p = corrected_pressure(c, &sums.nc, a);
+        for k in 0..D {
+            acc[k] += p[k];
+        }
+    }
     (acc, drho, vmax, count.to_f64_lossless() as u32)
+}
+
+/// The pressure term of a fluid particle under [`PressureGradient::Corrected`]: the lane sums
+/// added in a fixed order, then `L_a^-1` times the `(P_b - P_a)` sum where the particle is
+/// interior (its own Shepard sum and every neighbour's within the support above
+/// [`pg::CORRECTED_MIN_SHEPARD`]) and `L_a` is invertible, the conservative sum otherwise
+/// (`solver/pressure_gradient.rs`).
+#[inline(always)]
+fn corrected_pressure<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usize>(
+    c: &Ctx<'_, T, K, V, F, D>,
+    nc: &CorrectedSums<T, D>,
+    a: usize,
+) -> [T; D] {
+    let mut sym = [T::zero(); D];
+    let mut asym = [T::zero(); D];
+    let mut l = [T::zero(); 6];
+    let mut min_nbr = T::one();
+    for lane in 0..LANES {
+        for k in 0..D {
+            sym[k] += nc.sym[k][lane];
+            asym[k] += nc.asym[k][lane];
+        }
+        for e in 0..pg::sym_len(D) {
+            l[e] += nc.l[e][lane];
+        }
+        min_nbr = min_nbr.min(nc.min_shepard[lane]);
+    }
+    let full = T::lit(pg::CORRECTED_MIN_SHEPARD);
+    if c.shepard[a] > full && min_nbr > full {
+        if let Some(g) = pg::solve_sym::<T, D>(&l, &asym) {
+            return g;
+        }
+    }
+    sym
+}
+
+/// `r_ab = x_a - x_b` on the minimum image and `|r_ab|^2`, from the records `own` (a) and
+/// `rb` (b); branch-free, a bounded axis has period 0 and keeps `r`.
+#[inline(always)]
+fn separation<T: Real, const D: usize>(period: &[T; D], own: &[T], rb: &[T]) -> ([T; D], T) {
+    let mut r = [T::zero(); D];
+    let mut r2 = T::zero();
+    for k in 0..D {
+        let l = period[k];
+        let half = T::lit(0.5) * l;
+        let d = own[k] - rb[k];
+        let up = if d > half { l } else { T::zero() };
+        let down = if d < -half { l } else { T::zero() };
+        r[k] = d - up + down;
+        r2 += r[k] * r[k];
+    }
+    (r, r2)
 }
 
 /// The geometry of candidate `i` seen from `own`: `r_ab` on the minimum image, `|r_ab|^2`,
@@ -302,19 +450,7 @@ fn geometry<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usiz
     own: &[T],
     real: bool,
 ) -> ([T; D], T, T) {
-    let period = c.list.period();
-    let mut r = [T::zero(); D];
-    let mut r2 = T::zero();
-    for k in 0..D {
-        // Minimum image, branch-free; a bounded axis has period 0 and keeps r.
-        let l = period[k];
-        let half = T::lit(0.5) * l;
-        let d = own[k] - rb[k];
-        let up = if d > half { l } else { T::zero() };
-        let down = if d < -half { l } else { T::zero() };
-        r[k] = d - up + down;
-        r2 += r[k] * r[k];
-    }
+    let (r, r2) = separation(c.list.period(), own, rb);
     let inside = if real && r2 < c.kernel.support_radius_sq() {
         T::one()
     } else {
@@ -336,6 +472,7 @@ fn fluid_pairs<
     F: DensityDiffusion,
     const D: usize,
     const SPLIT: bool,
+    const NC: bool,
 >(
     c: &Ctx<'_, T, K, V, F, D>,
     batch: &Batch<T>,
@@ -353,6 +490,10 @@ fn fluid_pairs<
     let mut s_drho = sums.drho;
     let mut s_vmax = sums.vmax;
     let mut s_count = sums.count;
+    let mut nc_sym = sums.nc.sym;
+    let mut nc_asym = sums.nc.asym;
+    let mut nc_l = sums.nc.l;
+    let mut nc_min = sums.nc.min_shepard;
     for chunk in 0..padded / LANES {
         let o = chunk * LANES;
         for l in 0..LANES {
@@ -397,9 +538,28 @@ fn fluid_pairs<
                 fluid_b: mask,
             };
             let (x, y) = visc.coefficients(&pair, env);
-            let c_r = x - mfb * (pa + rb[2 * D + 1]) * inv_rho_a;
-            for k in 0..D {
-                s_acc[k][l] += c_r * r[k] + y * v_visc[k];
+            let pb = rb[2 * D + 1];
+            if NC {
+                // The viscous part, both pressure forms and L_a (see `corrected_pressure`).
+                let c_sym = -(mfb * (pa + pb) * inv_rho_a);
+                let c_asym = -(mfb * (pb - pa) * inv_rho_a);
+                for k in 0..D {
+                    s_acc[k][l] += x * r[k] + y * v_visc[k];
+                    nc_sym[k][l] += c_sym * r[k];
+                    nc_asym[k][l] += c_asym * r[k];
+                }
+                for j in 0..D {
+                    for k in j..D {
+                        nc_l[pg::sym_index(D, j, k)][l] -= mfb * r[j] * r[k];
+                    }
+                }
+                let sh = inside * batch.sh[i] + (T::one() - inside);
+                nc_min[l] = if sh < nc_min[l] { sh } else { nc_min[l] };
+            } else {
+                let c_r = x - mfb * (pa + pb) * inv_rho_a;
+                for k in 0..D {
+                    s_acc[k][l] += c_r * r[k] + y * v_visc[k];
+                }
             }
             let dd = diff.drho(&pair, r[D - 1], env);
             s_drho[l] += mfb * vr * rho_a + mask * dd;
@@ -412,6 +572,12 @@ fn fluid_pairs<
     sums.drho = s_drho;
     sums.vmax = s_vmax;
     sums.count = s_count;
+    if NC {
+        sums.nc.sym = nc_sym;
+        sums.nc.asym = nc_asym;
+        sums.nc.l = nc_l;
+        sums.nc.min_shepard = nc_min;
+    }
 }
 
 /// Continuity of a boundary particle from its fluid neighbours (DBC).

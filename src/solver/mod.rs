@@ -27,6 +27,7 @@ mod gauge_source;
 mod interaction;
 mod motion;
 pub mod presets;
+mod pressure_gradient;
 mod shifting;
 mod simd;
 mod stats;
@@ -39,6 +40,7 @@ pub use builder::{DEFAULT_SKIN, SolverBuilder};
 pub use checkpoint::{CHECKPOINT_FORMAT_VERSION, CHECKPOINT_MAGIC, CheckpointError};
 pub use damping::DampingZone;
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
+pub use pressure_gradient::{CORRECTED_MIN_DETERMINANT, CORRECTED_MIN_SHEPARD, PressureGradient};
 pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
 pub use simd::{SimdPath, set_baseline_simd_only, set_simd_path, simd_path};
 pub use stats::{PhaseTimes, RunStats};
@@ -85,6 +87,9 @@ pub struct Solver<
     motions: Vec<Box<dyn Motion<D>>>,
     damping: Vec<DampingZone>,
     boundary: BoundaryMethod,
+    pressure_gradient: PressureGradient,
+    /// Under the corrected pressure gradient, every particle's Shepard sum (else empty).
+    shepard: Vec<T>,
     mdbc_rho: Vec<T>,
     vel_int: Vec<Vector<T, D>>,
     /// mDBC no-slip and free-slip: false for boundary particles switched off this pass.
@@ -335,7 +340,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     /// Bytes held by the solver's per-particle state and work buffers: the particle arrays,
     /// the rate buffers, the packed records, the cell grid, the particle and ghost-node
-    /// neighbour lists, the mDBC and shifting buffers (capacities, not lengths).
+    /// neighbour lists, the mDBC, shifting and corrected-pressure-gradient buffers
+    /// (capacities, not lengths).
     pub fn memory_bytes(&self) -> usize {
         fn b<X>(v: &Vec<X>) -> usize {
             v.capacity() * std::mem::size_of::<X>()
@@ -361,6 +367,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         particles
             + rates
             + b(&self.rec)
+            + b(&self.shepard)
             + mdbc
             + shifting
             + self.scratch.bytes()
@@ -632,6 +639,16 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         }
         let p = &self.particles;
         let t3 = Instant::now();
+        if self.pressure_gradient == PressureGradient::Corrected {
+            // The interior test of the corrected form reads the neighbours' Shepard sums.
+            interaction::shepard_sums(
+                &self.kernel,
+                &self.list,
+                &self.rec,
+                &p.kind,
+                &mut self.shepard,
+            );
+        }
         interaction::interact(
             &self.kernel,
             &self.visc,
@@ -647,6 +664,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 } else {
                     None
                 },
+                pressure_gradient: self.pressure_gradient,
+                shepard: &self.shepard,
             },
             interaction::Rates {
                 acc: &mut self.acc,

@@ -8,7 +8,7 @@ use crate::kernel::Kernel;
 use crate::physics::{DensityDiffusion, Viscosity};
 use crate::probe::GaugeRecorder;
 use crate::real::Real;
-use crate::solver::{BoundaryMethod, RunStats, SimulationError, Solver};
+use crate::solver::{BoundaryMethod, PressureGradient, RunStats, SimulationError, Solver};
 use crate::wave::{MotionSeries, PaddleConfig};
 use std::marker::PhantomData;
 
@@ -33,6 +33,7 @@ pub struct SphFlume<const D: usize, K, V, I, F, T: Real = f64> {
     viscosity: V,
     diffusion: F,
     boundary: BoundaryMethod,
+    pressure_gradient: PressureGradient,
     runs: Vec<RunStats>,
     _types: PhantomData<(K, I, T)>,
 }
@@ -73,9 +74,16 @@ where
             viscosity,
             diffusion,
             boundary: BoundaryMethod::Mdbc(crate::solver::Slip::WallVelocity),
+            pressure_gradient: PressureGradient::Conservative,
             runs: Vec::new(),
             _types: PhantomData,
         })
+    }
+
+    /// The pressure-gradient form of every run (default conservative).
+    pub fn pressure_gradient(mut self, form: PressureGradient) -> Self {
+        self.pressure_gradient = form;
+        self
     }
 
     /// The boundary method of every run.
@@ -113,6 +121,7 @@ where
             .viscosity(self.viscosity)
             .diffusion(self.diffusion)
             .boundary(self.boundary)
+            .pressure_gradient(self.pressure_gradient)
             .build()?;
         let mut rec = GaugeRecorder::<T, D>::new(dt, scene.depth)?;
         rec.add_surface("control", scene.gauges[0].clone());

@@ -219,7 +219,8 @@ impl Runner for SphCalibration<'_> {
         };
         let mut flume = SphFlume::<D, K, V, I, F, T>::new(*tank, cal.control_x, v, f)
             .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?
-            .boundary(plan.boundary);
+            .boundary(plan.boundary)
+            .pressure_gradient(plan.pressure_gradient);
         if self.opts.verbose {
             eprintln!(
                 "{}: calibrating on the SPH tank, at most {} runs of {} s each",

@@ -192,9 +192,16 @@ pub struct NumericsSection {
     pub shifting: bool,
     /// Shifting coefficient `A` (default 2).
     pub shifting_coefficient: Option<f64>,
+    /// Shifting near the free surface: `scaled` (default: the normal component scaled down to
+    /// zero at the surface) or `tangential` (the normal component removed within `h` of the
+    /// surface, blended back to the full shift at `2 h`).
+    pub shifting_surface: Option<String>,
     /// `mdbc` (default: mDBC with the wall velocity, as `TankScene::solver_builder`),
     /// `mdbc_noslip` (Nunziata 2025, Table 4.2), `mdbc_freeslip` or `dbc`.
     pub boundary: String,
+    /// Pressure gradient of the momentum equation: `conservative` (default) or `corrected`
+    /// (the kernel-gradient-corrected `P_b - P_a` form for particles with a full support).
+    pub pressure_gradient: Option<String>,
     /// Scalar of the particle state and the pair loop: `f32` or `f64` (see
     /// [`crate::validate::DEFAULT_PRECISION`] when absent). Outputs are written in f64 either
     /// way.
@@ -218,7 +225,9 @@ impl Default for NumericsSection {
             cfl: sphwave::integrator::DEFAULT_CFL,
             shifting: false,
             shifting_coefficient: None,
+            shifting_surface: None,
             boundary: "mdbc".into(),
+            pressure_gradient: None,
             precision: None,
         }
     }

@@ -64,8 +64,8 @@ pub enum Command {
         /// Case file (TOML); required unless --collect.
         case: Option<PathBuf>,
         /// `KEY=V1,V2,...` with KEY one of dp, coefh, coefsound, cfl, T (period), H (height),
-        /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta, precision;
-        /// repeatable.
+        /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta, precision,
+        /// pressure_gradient; repeatable.
         #[arg(long)]
         vary: Vec<String>,
         /// `slurm DIR`: instead of running the rows, write DIR/rows/ROW.toml (one complete

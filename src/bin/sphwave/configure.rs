@@ -8,7 +8,7 @@ use sphwave::physics::{DensityDiffusion, Viscosity};
 use sphwave::solver::SolverBuilder;
 
 /// The case's solver options on a builder (the run's, and the check's of
-/// [`crate::preflight`]): viscosity, diffusion, CFL, wall condition, shifting.
+/// [`crate::preflight`]): viscosity, diffusion, CFL, wall condition, pressure gradient, shifting.
 pub fn configure<const D: usize, K, V, I, F, T>(
     builder: SolverBuilder<D, K, V, I, F, T>,
     plan: &Plan,
@@ -26,7 +26,8 @@ where
         .viscosity(v)
         .diffusion(f)
         .cfl(plan.cfl)
-        .boundary(plan.boundary);
+        .boundary(plan.boundary)
+        .pressure_gradient(plan.pressure_gradient);
     match plan.shifting {
         Some(s) => builder.shifting(s),
         None => builder,

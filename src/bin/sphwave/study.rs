@@ -32,6 +32,7 @@ const KEYS: &[&str] = &[
     "nu",
     "delta",
     "precision",
+    "pressure_gradient",
 ];
 
 fn parse_vary(v: &[String]) -> Result<Vec<(String, Vec<String>)>, CliError> {
@@ -91,6 +92,7 @@ fn set(c: &mut Case, key: &str, val: &str) -> Result<(), String> {
         "diffusion" => n.diffusion = val.into(),
         "integrator" => n.integrator = val.into(),
         "precision" => n.precision = Some(val.into()),
+        "pressure_gradient" => n.pressure_gradient = Some(val.into()),
         "T" | "H" => {
             let w = c.wave.get_or_insert_with(Default::default);
             if key == "T" {

@@ -9,7 +9,7 @@ use sphwave::calibration::{FocusedGroup, Record};
 use sphwave::error::Num;
 use sphwave::kernel::{CubicSpline, WendlandC2};
 use sphwave::scene::DamBreak;
-use sphwave::solver::{BoundaryMethod, Shifting, Slip};
+use sphwave::solver::{BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment};
 use sphwave::tank::{Absorber, Drive, Sides, WaveTank};
 use sphwave::wave::synthesis::{Band, focused_group, random_sea};
 use sphwave::wave::{
@@ -150,6 +150,8 @@ pub struct Plan {
     pub cfl: f64,
     /// Wall condition.
     pub boundary: BoundaryMethod,
+    /// Pressure-gradient form (`numerics.pressure_gradient`).
+    pub pressure_gradient: PressureGradient,
     /// Set-up.
     pub geometry: Geometry,
     /// Simulated time (s).
@@ -471,6 +473,19 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         "mdbc_freeslip" => BoundaryMethod::Mdbc(Slip::FreeSlip),
         _ => BoundaryMethod::Mdbc(Slip::NoSlip),
     });
+    let pressure_gradient = match n.pressure_gradient.as_deref() {
+        None => Some(PressureGradient::Conservative),
+        Some(v) => choice(
+            &mut p,
+            "numerics.pressure_gradient",
+            v,
+            &["conservative", "corrected"],
+        )
+        .map(|k| match k {
+            "corrected" => PressureGradient::Corrected,
+            _ => PressureGradient::Conservative,
+        }),
+    };
     let precision = match n.precision.as_deref() {
         None => Some(DEFAULT_PRECISION),
         Some(v) => choice(&mut p, "numerics.precision", v, &["f32", "f64"]).map(|k| match k {
@@ -484,6 +499,11 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
     p.unused(
         "numerics.shifting_coefficient",
         n.shifting_coefficient.is_some() && !n.shifting,
+        "without numerics.shifting = true",
+    );
+    p.unused(
+        "numerics.shifting_surface",
+        n.shifting_surface.is_some() && !n.shifting,
         "without numerics.shifting = true",
     );
     if let (Some(k), Some(d), Some(i)) = (kernel, diff, integ) {
@@ -600,12 +620,25 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         _ => Vec::new(),
     };
     let (height, period, depth, dp, regular) = info;
+    let surface = match n.shifting_surface.as_deref() {
+        None => Some(SurfaceTreatment::Scaled),
+        Some(v) => choice(
+            &mut p,
+            "numerics.shifting_surface",
+            v,
+            &["scaled", "tangential"],
+        )
+        .map(|k| match k {
+            "tangential" => SurfaceTreatment::Tangential,
+            _ => SurfaceTreatment::Scaled,
+        }),
+    };
     let shifting = if n.shifting && dp > 0.0 {
         match Shifting::new(dp).and_then(|s| match n.shifting_coefficient {
             Some(c) => s.with_coefficient(c),
             None => Ok(s),
         }) {
-            Ok(s) => Some(s),
+            Ok(s) => surface.map(|t| s.with_surface(t)),
             Err(e) => {
                 p.config(e);
                 None
@@ -667,7 +700,17 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         Some(boundary),
         Some(geometry),
         Some(precision),
-    ) = (kernel, visc, diff, integ, boundary, geometry, precision)
+        Some(pressure_gradient),
+    ) = (
+        kernel,
+        visc,
+        diff,
+        integ,
+        boundary,
+        geometry,
+        precision,
+        pressure_gradient,
+    )
     else {
         return Err(vec!["case: invalid (no detail recorded)".into()]);
     };
@@ -681,6 +724,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         precision,
         cfl: n.cfl,
         boundary,
+        pressure_gradient,
         geometry,
         end_time: end,
         gauge_interval: interval,
