@@ -49,6 +49,13 @@
 //! `gamma = -2 nu k^2` (Lamb 1932, section 348), with the artificial viscosity's effective
 //! `nu = alpha h c0 / 8` in 2D (`lamb_decay_per_wavelength`).
 //!
+//! Where the energy goes: the kinetic energy in particle-scale motion, `sum m |v - <v>|^2 / 2`
+//! with `<v>` the Shepard-smoothed velocity over the fluid (Shepard 1968), and the total
+//! energy, both over the linear wave's, at t = 0 and over the last period
+//! (`noise_ke0_over_linear`, `noise_ke_end_over_linear`, `energy_end_over_linear`). Measured
+//! at dp 0.02, 10 periods: alpha 0.01 0.0015 / 0.0069 / 0.62; alpha 0 0.0015 / 0.088 / 1.14
+//! (without dissipation the energy grows while the wave decays).
+//!
 //! `--json` prints one JSON document on stdout; otherwise a short text report.
 //!
 //! Measured (10 periods, 1 wavelength, 48 gauges, fit over periods 2-10; `a(0)/a` is the
@@ -83,6 +90,7 @@
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
 use sphwave::neighbours::Axis;
+use sphwave::operators::SphOperators;
 use sphwave::particles::{ParticleKind, Particles};
 use sphwave::physics::{Artificial, Fourtakas, Laminar, Tait, Viscosity};
 use sphwave::probe::{GaugeRecorder, SurfaceGauge};
@@ -184,16 +192,46 @@ fn airy_particles(
 /// The solver's particles, smoothing length, equation of state and domain.
 type Setup = (Particles<f64, 2>, f64, Tait, [Axis<f64>; 2]);
 
+/// What [`simulate`] returns: the kinetic energies and their noise parts (J/m) at every
+/// sample, the steps, and the simulation's wall time (s).
+type Series = (Vec<f64>, Vec<f64>, usize, f64);
+
+/// The fluid's kinetic energy and the part of it in particle-scale motion (J/m): with
+/// `<v>_a = sum_b V_b v_b W_ab / sum_b V_b W_ab` the Shepard-smoothed velocity over the fluid
+/// (Shepard 1968; `V = m / rho`, the particle itself included), the noise energy is
+/// `sum_a m_a |v_a - <v>_a|^2 / 2`.
+fn kinetic_energies(p: &Particles<f64, 2>, h: f64) -> (f64, f64) {
+    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
+    let pos: Vec<_> = fluid.iter().map(|&i| p.pos[i]).collect();
+    let vol: Vec<f64> = fluid.iter().map(|&i| p.mass[i] / p.rho[i]).collect();
+    let ops = SphOperators::<f64, WendlandC2, 2>::new(&pos, &vol, h)
+        .expect("h and the volumes are positive");
+    let comp: [Vec<f64>; 2] = std::array::from_fn(|k| fluid.iter().map(|&i| p.vel[i][k]).collect());
+    let (mut ke, mut noise) = (0.0, 0.0);
+    for (j, &i) in fluid.iter().enumerate() {
+        let s = ops.shepard(j);
+        let mut d2 = 0.0;
+        for (k, c) in comp.iter().enumerate() {
+            let d = p.vel[i][k] - ops.interpolate(j, c) / s;
+            d2 += d * d;
+        }
+        ke += 0.5 * p.mass[i] * p.vel[i].norm_squared();
+        noise += 0.5 * p.mass[i] * d2;
+    }
+    (ke, noise)
+}
+
 /// Runs the wave to `end` (s) with viscosity `visc` and the default case's other numerics,
-/// sampling the gauges of `rec` and the fluid's kinetic energy (J/m) at every sample; returns
-/// the kinetic energies, the steps and the wall time (s).
+/// sampling the gauges of `rec`, the fluid's kinetic energy (J/m) and its noise part
+/// ([`kinetic_energies`]) at every sample; returns both energies, the steps and the wall
+/// time (s).
 fn simulate<V: Viscosity + Default>(
     (particles, h, eos, domain): Setup,
     visc: V,
     diffusion: Fourtakas,
     end: f64,
     rec: &mut GaugeRecorder<f64, 2>,
-) -> Result<(Vec<f64>, usize, f64), Box<dyn std::error::Error>> {
+) -> Result<Series, Box<dyn std::error::Error>> {
     let mut s: Solver<2, WendlandC2, V, Symplectic, Fourtakas> =
         SolverBuilder::new(particles, h, eos, domain)
             .gravity([0.0, -G])
@@ -201,18 +239,26 @@ fn simulate<V: Viscosity + Default>(
             .diffusion(diffusion)
             .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity))
             .build()?;
-    let mut ke = Vec::new();
+    let (mut ke, mut noise) = (Vec::new(), Vec::new());
     let wall = Instant::now();
+    let mut observe_s = 0.0;
     s.run_until(end, rec.interval(), |s| {
+        let t0 = Instant::now();
         rec.sample(s);
-        let p = s.particles();
-        let e: f64 = (0..p.len())
-            .filter(|&i| p.kind[i].is_fluid())
-            .map(|i| 0.5 * p.mass[i] * p.vel[i].norm_squared())
-            .sum();
+        let (e, n) = kinetic_energies(s.particles(), h);
         ke.push(e);
+        noise.push(n);
+        observe_s += t0.elapsed().as_secs_f64();
     })?;
-    Ok((ke, s.stats().steps as usize, wall.elapsed().as_secs_f64()))
+    // The wall time of the simulation, without the observer's.
+    let wall_s = wall.elapsed().as_secs_f64() - observe_s;
+    Ok((ke, noise, s.stats().steps as usize, wall_s))
+}
+
+/// The mean of a series sampled [`PER_PERIOD`] times per period over its last period.
+fn last_period_mean(y: &[f64]) -> f64 {
+    let n = PER_PERIOD.min(y.len()).max(1);
+    y[y.len() - n..].iter().sum::<f64>() / n as f64
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -268,7 +314,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let builder = (particles, h, eos, domain);
     let diffusion = Fourtakas::new(delta)?;
     let end = periods * PERIOD;
-    let (ke, steps, wall_s) = if nu > 0.0 {
+    let (ke, noise, steps, wall_s) = if nu > 0.0 {
         simulate(builder, Laminar::new(nu)?, diffusion, end, &mut rec)?
     } else {
         simulate(
@@ -405,6 +451,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("energy_ratio_decay_over_amplitude", gamma_e / gamma),
         ("ke0_over_linear", ke[0] / e_lin),
         ("pe0_over_linear", pe[0] / e_lin),
+        ("noise_ke0_over_linear", noise[0] / e_lin),
+        ("noise_ke_end_over_linear", last_period_mean(&noise) / e_lin),
+        ("energy_end_over_linear", last_period_mean(&energy) / e_lin),
         ("lamb_decay_per_wavelength", lamb_per_l),
         ("steps", steps as f64),
         ("wall_s", wall_s),

@@ -29,7 +29,9 @@
 //! conservative one, and the unbalanced pair forces feed the surface); with DualSPHysics's
 //! divergence test, at 0.86 s at the moving paddle. With the Shepard test it runs the 12
 //! periods. (DualSPHysics uses the form only together with its advanced shifting and ALE
-//! terms, which sphwave does not have.)
+//! terms, which sphwave does not have.) On that case the corrected form does not reduce the
+//! wave's loss of height along the tank (12.2 % per wavelength against 10.2 %) and costs 1.5
+//! times as much per particle-step, which is why it is not the default.
 
 use crate::real::Real;
 
