@@ -16,7 +16,7 @@ use std::time::Duration;
 fn dam_break(shifting: bool) -> DualSphysics2d {
     let (dp, g) = (0.003, 9.81);
     let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
-    let eos = Tait::from_coefsound(20.0, g, 0.3, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, g, 0.3).unwrap();
     let (p, dom) = Tank::<2>::new([1.6, 0.8], [0.6, 0.3], dp, 2.0 * h)
         .unwrap()
         .build::<f64>(&eos, g)

@@ -20,7 +20,7 @@ fn solver<T: Real, const D: usize>(
     dp: f64,
 ) -> DualSphysics<D, T> {
     let g = 9.81;
-    let eos = Tait::from_coefsound(20.0, g, fluid[D - 1], 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, g, fluid[D - 1]).unwrap();
     let h = (D as f64).sqrt() * dp;
     let (p, dom) = Tank::<D>::new(inner, fluid, dp, 2.0 * h)
         .unwrap()

@@ -20,7 +20,7 @@ const G: f64 = 9.81;
 fn run<T: Real>(a_over_dp: f64) -> Result<(), Box<dyn std::error::Error>> {
     let dp = A / a_over_dp;
     let h = 2f64.sqrt() * dp; // coefh = 1.0 (DualSPHysics convention)
-    let eos = Tait::from_coefsound(20.0, G, 2.0 * A, 1000.0, 7.0)?;
+    let eos = Tait::water_coefsound(20.0, G, 2.0 * A)?;
     let (particles, domain) =
         Tank::<2>::new([4.0 * A, 3.0 * A], [A, 2.0 * A], dp, 2.0 * h)?.build::<T>(&eos, G)?;
     let n = particles.len();

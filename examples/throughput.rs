@@ -82,7 +82,7 @@ fn still_box<T: Real, const D: usize>(
     dp: f64,
 ) -> DualSphysics<D, T> {
     let depth = fluid[D - 1];
-    let eos = Tait::from_coefsound(20.0, G, depth, 1000.0, 7.0).expect("eos");
+    let eos = Tait::water_coefsound(20.0, G, depth).expect("eos");
     let h = 1.0 * (D as f64).sqrt() * dp;
     let tank = Tank::<D>::new(inner, fluid, dp, 2.0 * h).expect("tank");
     let (p, dom) = tank.build::<T>(&eos, G).expect("particles");

@@ -16,7 +16,7 @@ const G: f64 = 9.81;
 fn dam_break(skin: f64) -> DualSphysics<2> {
     let dp = 0.01;
     let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
-    let eos = Tait::from_coefsound(20.0, G, 0.2, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, G, 0.2).unwrap();
     let (p, dom) = Tank::<2>::new([0.5, 0.3], [0.2, 0.2], dp, 2.0 * h)
         .unwrap()
         .build::<f64>(&eos, G)
@@ -99,7 +99,7 @@ fn periodic_lists_take_the_minimum_image() {
     }
     let dom = [Axis::Periodic { lo: 0.0, hi: len }; 2];
     let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
-    let eos = Tait::from_c0(10.0, 1000.0, 7.0).unwrap();
+    let eos = Tait::water(10.0).unwrap();
     let mut s: DualSphysics<2> = SolverBuilder::new(p, h, eos, dom)
         .viscosity(Artificial::new(0.1, 1.0).unwrap())
         .build()
@@ -152,7 +152,7 @@ fn skin_changes_results_only_by_round_off() {
 fn stored_lists_keep_a_3d_particle_under_a_kibibyte() {
     let dp = 0.02;
     let h = SmoothingLength::CoefH(1.0).h(dp, 3).unwrap();
-    let eos = Tait::from_coefsound(20.0, G, 0.2, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, G, 0.2).unwrap();
     let (p, dom) = Tank::<3>::new([0.4, 0.2, 0.3], [0.2, 0.2, 0.2], dp, 2.0 * h)
         .unwrap()
         .build::<f32>(&eos, G)

@@ -16,7 +16,7 @@ use sphwave::solver::presets::DualSphysics;
 
 fn level<T: Real, const D: usize>(depth: f64, dp: f64, coefh: f64, x: f64) -> Option<f64> {
     let g = 9.81;
-    let eos = Tait::from_coefsound(20.0, g, depth, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, g, depth).unwrap();
     let h = coefh * (D as f64).sqrt() * dp;
     let mut inner = [0.3; D];
     inner[D - 1] = 0.3;
@@ -77,7 +77,7 @@ fn level_follows_one_added_row() {
 fn dry_and_bad_gauges() {
     // A gauge line entirely above the water: no crossing.
     let g = SurfaceGauge::<2>::new([0.15, 0.0], 0.2, 0.29, 0.005, 0.4).unwrap();
-    let eos = Tait::from_coefsound(20.0, 9.81, 0.1, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, 9.81, 0.1).unwrap();
     let h = 2f64.sqrt() * 0.01;
     let (p, dom) = Tank::<2>::new([0.3, 0.3], [0.3, 0.1], 0.01, 2.0 * h)
         .unwrap()

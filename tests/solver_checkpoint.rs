@@ -44,7 +44,7 @@ fn scene<const D: usize, I: Integrator + Default, T: Real>(
     o: Opts,
 ) -> S<D, I, T> {
     let h = SmoothingLength::CoefH(1.2).h(dp, D).unwrap();
-    let eos = Tait::from_coefsound(20.0, G, column[D - 1], 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, G, column[D - 1]).unwrap();
     let (mut p, dom) = Tank::<D>::new(inner, column, dp, 2.0 * h)
         .unwrap()
         .build::<T>(&eos, G)

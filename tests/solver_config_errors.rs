@@ -15,7 +15,7 @@ fn tank(
     Tait,
     f64,
 ) {
-    let eos = Tait::from_c0(c0, 1000.0, 7.0).unwrap();
+    let eos = Tait::water(c0).unwrap();
     let dp = 0.01;
     let h = 2f64.sqrt() * dp;
     let (p, dom) = Tank::<2>::new([0.3, 0.2], [0.1, 0.1], dp, 2.0 * h)

@@ -55,7 +55,7 @@ struct DamBreak {
 fn run<T: Real>() -> DamBreak {
     let dp = A / A_OVER_DP;
     let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
-    let eos = Tait::from_coefsound(20.0, G, 2.0 * A, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, G, 2.0 * A).unwrap();
     let (particles, domain) = Tank::<2>::new([4.0 * A, 3.0 * A], [A, 2.0 * A], dp, 2.0 * h)
         .unwrap()
         .build::<T>(&eos, G)

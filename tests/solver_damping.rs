@@ -30,7 +30,7 @@ fn velocities_decay_by_the_zone_factor() {
     for v in p.vel.iter_mut() {
         *v = Vector::<f64, 2>::new(0.0, u);
     }
-    let eos = Tait::from_c0(10.0, 1000.0, 7.0).unwrap();
+    let eos = Tait::water(10.0).unwrap();
     let h = 0.02; // support 0.04 m < dp: no particle has a neighbour
     let axes = [
         Axis::Periodic { lo: 0.0, hi: 1.0 },

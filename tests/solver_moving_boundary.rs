@@ -17,7 +17,7 @@ const W: f64 = 2.0 * std::f64::consts::PI; // rad/s
 fn run<I: Integrator + Default>() {
     let dp = 0.01;
     let g = 9.81;
-    let eos = Tait::from_coefsound(20.0, g, 0.1, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, g, 0.1).unwrap();
     let h = 2f64.sqrt() * dp;
     let (mut p, dom) = Tank::<2>::new([0.4, 0.2], [0.3, 0.1], dp, 2.0 * h)
         .unwrap()
@@ -91,7 +91,7 @@ fn piston_follows_its_motion_verlet() {
 
 #[test]
 fn moving_particle_without_motion_is_an_error() {
-    let eos = Tait::from_coefsound(20.0, 9.81, 0.1, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, 9.81, 0.1).unwrap();
     let h = 2f64.sqrt() * 0.01;
     let (mut p, dom) = Tank::<2>::new([0.4, 0.2], [0.3, 0.1], 0.01, 2.0 * h)
         .unwrap()
@@ -133,7 +133,7 @@ fn series_driven_piston() {
     assert!(SeriesTranslation::new(series.clone(), 3).is_err());
 
     let dp = 0.01;
-    let eos = Tait::from_coefsound(20.0, 9.81, 0.1, 1000.0, 7.0).unwrap();
+    let eos = Tait::water_coefsound(20.0, 9.81, 0.1).unwrap();
     let h = 2f64.sqrt() * dp;
     let (mut p, dom) = Tank::<2>::new([0.4, 0.2], [0.3, 0.1], dp, 2.0 * h)
         .unwrap()

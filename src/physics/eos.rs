@@ -20,7 +20,28 @@ pub struct Tait {
     b: f64,
 }
 
+/// Reference density of water (kg/m^3), DualSPHysics's `rhop0`.
+pub const WATER_RHO0: f64 = 1000.0;
+/// Tait exponent of water (Batchelor 1967, section 3.3 via Monaghan 1994, J. Comput. Phys.
+/// 110, section 3: gamma = 7).
+pub const WATER_GAMMA: f64 = 7.0;
+
 impl Tait {
+    /// Water ([`WATER_RHO0`], [`WATER_GAMMA`]) with the speed of sound `c0` (m/s).
+    ///
+    /// ```
+    /// use sphwave::physics::Tait;
+    /// assert_eq!(Tait::water(30.0).unwrap(), Tait::from_c0(30.0, 1000.0, 7.0).unwrap());
+    /// ```
+    pub fn water(c0: f64) -> Result<Self, ConfigError> {
+        Self::from_c0(c0, WATER_RHO0, WATER_GAMMA)
+    }
+
+    /// Water with `c0 = coefsound * sqrt(g * h_swl)` ([`Tait::from_coefsound`]).
+    pub fn water_coefsound(coefsound: f64, g: f64, h_swl: f64) -> Result<Self, ConfigError> {
+        Self::from_coefsound(coefsound, g, h_swl, WATER_RHO0, WATER_GAMMA)
+    }
+
     /// From the speed of sound `c0` (m/s), reference density `rho0` (kg/m^3) and `gamma`.
     pub fn from_c0(c0: f64, rho0: f64, gamma: f64) -> Result<Self, ConfigError> {
         require_positive("c0", c0)?;

@@ -14,6 +14,6 @@ pub use diffusion::{
     DensityDiffusion, FOURTAKAS_EPS_FIELD, FOURTAKAS_MAX_EPS, Fourtakas, MolteniColagrossi,
     NoDiffusion,
 };
-pub use eos::Tait;
+pub use eos::{Tait, WATER_GAMMA, WATER_RHO0};
 pub use pair::{Pair, PairEnv};
 pub use viscosity::{Artificial, Laminar, NoViscosity, Viscosity};

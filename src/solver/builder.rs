@@ -20,7 +20,7 @@ use crate::real::Real;
 /// use sphwave::solver::SolverBuilder;
 ///
 /// let dp = 0.02;
-/// let eos = Tait::from_coefsound(20.0, 9.81, 0.1, 1000.0, 7.0).unwrap();
+/// let eos = Tait::water_coefsound(20.0, 9.81, 0.1).unwrap();
 /// let h = 1.0 * 2f64.sqrt() * dp; // coefh = 1.0, DualSPHysics convention
 /// let scene = Tank::<2>::new([0.4, 0.2], [0.2, 0.1], dp, 2.0 * h).unwrap();
 /// let (particles, domain) = scene.build::<f64>(&eos, 9.81).unwrap();
