@@ -5,73 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_sphwave");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+mod common;
+use common::{BIN, ROOT, default_case, set, sphwave, stderr, write_case};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphwave-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn sphwave(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the sphwave binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn default_case() -> String {
-    std::fs::read_to_string(Path::new(ROOT).join("cases/default.toml")).unwrap()
-}
-
-/// `text` with `key = value` set in `[section]` (`""` for the top level): the existing line is
-/// replaced, or the key is added under the header.
-fn set(text: &str, section: &str, key: &str, value: &str) -> String {
-    let mut out = Vec::new();
-    let mut current = String::new();
-    let mut done = false;
-    let header = format!("[{section}]");
-    for line in text.lines() {
-        let t = line.trim();
-        if t.starts_with('[') {
-            if !done && current == section && !section.is_empty() {
-                out.push(format!("{key} = {value}"));
-                done = true;
-            }
-            current = t.trim_matches(|c| c == '[' || c == ']').to_string();
-            if section.is_empty() && !done {
-                out.push(format!("{key} = {value}"));
-                done = true;
-            }
-        }
-        let is_key = t
-            .split('=')
-            .next()
-            .is_some_and(|k| k.trim() == key && t.contains('='));
-        if !done && current == section && is_key && !t.starts_with('[') {
-            out.push(format!("{key} = {value}"));
-            done = true;
-            continue;
-        }
-        out.push(line.to_string());
-        let _ = &header;
-    }
-    if !done {
-        out.push(format!("[{section}]\n{key} = {value}"));
-    }
-    out.join("\n") + "\n"
-}
-
-fn write_case(dir: &Path, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join("case.toml");
-    std::fs::write(&p, text).unwrap();
-    p
+    common::tmp_path("cli", name)
 }
 
 /// Runs `sphwave run CASE --out OUT` on a bad case: exit code 2, every `needles` in stderr,

@@ -8,28 +8,16 @@
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sphwave");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+mod common;
+use common::{BIN, ROOT, sphwave, stderr};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphwave-ckpt-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = common::tmp_path("ckpt", name);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn sphwave(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the sphwave binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The default case with VTK snapshots every 0.2 s and no plots, written into `dir`.

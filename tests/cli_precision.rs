@@ -5,26 +5,12 @@
 #![cfg(feature = "cli")]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_sphwave");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+mod common;
+use common::{ROOT, sphwave, stderr, write_case};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphwave-precision-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn sphwave(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the sphwave binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::tmp_path("precision", name)
 }
 
 /// The default case with `precision = value` in `[numerics]` (replacing the line if there is
@@ -43,13 +29,6 @@ fn case_with(value: &str, extra: &[&str]) -> String {
         }
     }
     out.join("\n") + "\n"
-}
-
-fn write_case(dir: &Path, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join("case.toml");
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 #[test]

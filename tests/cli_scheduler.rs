@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_sphwave");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+mod common;
+use common::{BIN, ROOT, set, sphwave, stderr};
 
 /// The columns of `study.csv` that are the runs' timings: they differ between two runs.
 const TIMING: &[&str] = &["wall_s", "particle_steps_per_s"];
@@ -21,47 +21,13 @@ const VARY: [&str; 4] = ["--vary", "coefh=1.2,1.3", "--vary", "cfl=0.2,0.25"];
 const END: &str = "1.5";
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphwave-sched-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = common::tmp_path("sched", name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
 
-fn sphwave(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the sphwave binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// `text` with the line `key = ...` of `[section]` set to `key = value`.
-fn set(text: &str, section: &str, key: &str, value: &str) -> String {
-    let mut current = String::new();
-    let mut done = false;
-    let mut out = Vec::new();
-    for line in text.lines() {
-        let t = line.trim();
-        if t.starts_with('[') {
-            current = t.trim_matches(|c| c == '[' || c == ']').to_string();
-        }
-        let k = t.split('=').next().unwrap_or("").trim();
-        if current == section && k == key && t.contains('=') && !done {
-            out.push(format!("{key} = {value}"));
-            done = true;
-        } else {
-            out.push(line.to_string());
-        }
-    }
-    assert!(done, "[{section}] {key} is not in the default case");
-    out.join("\n") + "\n"
 }
 
 /// A tank of about 600 particles: a run of 1.5 s takes about a second on one core.
