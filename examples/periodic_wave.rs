@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example periodic_wave -- [--dp 0.02] [--alpha 0.01] [--delta 0.1]
 //!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--periods 10] [--wavelengths 1] [--gauges 48]
-//!  [--threads N] [--json]`
+//!  [--threads N] [--corrected] [--json]`
 //!
 //! Set-up: the default case's wave (H = 0.04 m, T = 0.8 s, depth d = 0.3 m, g = 9.81 m/s^2),
 //! wavenumber k from the linear dispersion relation `omega^2 = g k tanh(k d)`; the domain is
@@ -15,7 +15,8 @@
 //! with the wall velocity. The default case's numerics: Wendland C2, `h = coefh sqrt(2) dp`
 //! (coefh 1.3), `c0 = coefsound sqrt(g d)` (coefsound 10), artificial viscosity alpha = 0.01
 //! (`--laminar NU`: laminar viscosity NU m^2/s instead), Fourtakas density diffusion
-//! delta = 0.1, Symplectic, CFL 0.2, no shifting.
+//! delta = 0.1, Symplectic, CFL 0.2, no shifting, the conservative pressure gradient
+//! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`).
 //!
 //! Initial state, linear Airy theory (Dean & Dalrymple 1991, sections 4.4-4.6), `a = H/2`,
 //! `omega = 2 pi / T`, `theta = k x0 - omega t` at `t = 0`, `(x0, z0)` the rest position
@@ -95,7 +96,7 @@ use sphwave::particles::{ParticleKind, Particles};
 use sphwave::physics::{Artificial, Fourtakas, Laminar, Tait, Viscosity};
 use sphwave::probe::{GaugeRecorder, SurfaceGauge};
 use sphwave::scene::{ConvexRegion, HalfSpace, assign_normals_in, boundary_layers};
-use sphwave::solver::{BoundaryMethod, Slip, Solver, SolverBuilder};
+use sphwave::solver::{BoundaryMethod, PressureGradient, Slip, Solver, SolverBuilder};
 use sphwave::wave::LinearWave;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -229,6 +230,7 @@ fn simulate<V: Viscosity + Default>(
     (particles, h, eos, domain): Setup,
     visc: V,
     diffusion: Fourtakas,
+    form: PressureGradient,
     end: f64,
     rec: &mut GaugeRecorder<f64, 2>,
 ) -> Result<Series, Box<dyn std::error::Error>> {
@@ -238,6 +240,7 @@ fn simulate<V: Viscosity + Default>(
             .viscosity(visc)
             .diffusion(diffusion)
             .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity))
+            .pressure_gradient(form)
             .build()?;
     let (mut ke, mut noise) = (Vec::new(), Vec::new());
     let wall = Instant::now();
@@ -274,6 +277,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n_gauges = arg(&args, "--gauges", 48.0).round().max(8.0) as usize;
     let threads = arg(&args, "--threads", 0.0) as usize;
     let json = args.iter().any(|a| a == "--json");
+    let form = if args.iter().any(|a| a == "--corrected") {
+        PressureGradient::Corrected
+    } else {
+        PressureGradient::Conservative
+    };
     if periods < FIT_FROM_PERIOD + 2.0 {
         return Err(format!("--periods {periods}: must be >= {}", FIT_FROM_PERIOD + 2.0).into());
     }
@@ -315,12 +323,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let diffusion = Fourtakas::new(delta)?;
     let end = periods * PERIOD;
     let (ke, noise, steps, wall_s) = if nu > 0.0 {
-        simulate(builder, Laminar::new(nu)?, diffusion, end, &mut rec)?
+        simulate(builder, Laminar::new(nu)?, diffusion, form, end, &mut rec)?
     } else {
         simulate(
             builder,
             Artificial::new(alpha, 1.0)?,
             diffusion,
+            form,
             end,
             &mut rec,
         )?
@@ -430,6 +439,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("coefsound", coefsound),
         ("wavelengths", nwav as f64),
         ("periods", periods),
+        (
+            "corrected_pressure_gradient",
+            f64::from(u8::from(form == PressureGradient::Corrected)),
+        ),
         ("gauges", n_gauges as f64),
         ("particles", n_particles as f64),
         ("fluid", n_fluid as f64),
