@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example periodic_wave -- [--dp 0.02] [--alpha 0.01] [--delta 0.1]
 //!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--periods 10] [--wavelengths 1] [--gauges 48]
-//!  [--threads N] [--corrected] [--json]`
+//!  [--threads N] [--corrected] [--shifting scaled|tangential] [--json]`
 //!
 //! Set-up: the default case's wave (H = 0.04 m, T = 0.8 s, depth d = 0.3 m, g = 9.81 m/s^2),
 //! wavenumber k from the linear dispersion relation `omega^2 = g k tanh(k d)`; the domain is
@@ -16,7 +16,8 @@
 //! (coefh 1.3), `c0 = coefsound sqrt(g d)` (coefsound 10), artificial viscosity alpha = 0.01
 //! (`--laminar NU`: laminar viscosity NU m^2/s instead), Fourtakas density diffusion
 //! delta = 0.1, Symplectic, CFL 0.2, no shifting, the conservative pressure gradient
-//! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`).
+//! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`; `--shifting`: particle
+//! shifting with DualSPHysics's defaults and the given surface treatment).
 //!
 //! Initial state, linear Airy theory (Dean & Dalrymple 1991, sections 4.4-4.6), `a = H/2`,
 //! `omega = 2 pi / T`, `theta = k x0 - omega t` at `t = 0`, `(x0, z0)` the rest position
@@ -96,7 +97,9 @@ use sphwave::particles::{ParticleKind, Particles};
 use sphwave::physics::{Artificial, Fourtakas, Laminar, Tait, Viscosity};
 use sphwave::probe::{GaugeRecorder, SurfaceGauge};
 use sphwave::scene::{ConvexRegion, HalfSpace, assign_normals_in, boundary_layers};
-use sphwave::solver::{BoundaryMethod, PressureGradient, Slip, Solver, SolverBuilder};
+use sphwave::solver::{
+    BoundaryMethod, PressureGradient, Shifting, Slip, SolverBuilder, SurfaceTreatment,
+};
 use sphwave::wave::LinearWave;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -231,17 +234,22 @@ fn simulate<V: Viscosity + Default>(
     visc: V,
     diffusion: Fourtakas,
     form: PressureGradient,
+    shifting: Option<Shifting>,
     end: f64,
     rec: &mut GaugeRecorder<f64, 2>,
 ) -> Result<Series, Box<dyn std::error::Error>> {
-    let mut s: Solver<2, WendlandC2, V, Symplectic, Fourtakas> =
+    let s: SolverBuilder<2, WendlandC2, V, Symplectic, Fourtakas, f64> =
         SolverBuilder::new(particles, h, eos, domain)
             .gravity([0.0, -G])
             .viscosity(visc)
             .diffusion(diffusion)
             .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity))
-            .pressure_gradient(form)
-            .build()?;
+            .pressure_gradient(form);
+    let mut s = match shifting {
+        Some(sh) => s.shifting(sh),
+        None => s,
+    }
+    .build()?;
     let (mut ke, mut noise) = (Vec::new(), Vec::new());
     let wall = Instant::now();
     let mut observe_s = 0.0;
@@ -277,6 +285,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n_gauges = arg(&args, "--gauges", 48.0).round().max(8.0) as usize;
     let threads = arg(&args, "--threads", 0.0) as usize;
     let json = args.iter().any(|a| a == "--json");
+    let shift_arg = args
+        .iter()
+        .position(|a| a == "--shifting")
+        .and_then(|i| args.get(i + 1))
+        .map(String::as_str);
+    let surface = match shift_arg {
+        None => None,
+        Some("scaled") => Some(SurfaceTreatment::Scaled),
+        Some("tangential") => Some(SurfaceTreatment::Tangential),
+        Some(v) => return Err(format!("--shifting {v}: must be scaled or tangential").into()),
+    };
     let form = if args.iter().any(|a| a == "--corrected") {
         PressureGradient::Corrected
     } else {
@@ -319,17 +338,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             SurfaceGauge::new([x, 0.0], 0.5 * DEPTH, top, 0.5 * dp, 0.5)?,
         );
     }
+    let shifting = match surface {
+        Some(t) => Some(Shifting::new(dp)?.with_surface(t)),
+        None => None,
+    };
     let builder = (particles, h, eos, domain);
     let diffusion = Fourtakas::new(delta)?;
     let end = periods * PERIOD;
     let (ke, noise, steps, wall_s) = if nu > 0.0 {
-        simulate(builder, Laminar::new(nu)?, diffusion, form, end, &mut rec)?
+        simulate(
+            builder,
+            Laminar::new(nu)?,
+            diffusion,
+            form,
+            shifting,
+            end,
+            &mut rec,
+        )?
     } else {
         simulate(
             builder,
             Artificial::new(alpha, 1.0)?,
             diffusion,
             form,
+            shifting,
             end,
             &mut rec,
         )?
