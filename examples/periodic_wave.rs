@@ -3,8 +3,8 @@
 //! absorption.
 //!
 //! `cargo run --release --example periodic_wave -- [--dp 0.02] [--alpha 0.01] [--delta 0.1]
-//!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--periods 10] [--wavelengths 1] [--gauges 48]
-//!  [--threads N] [--corrected] [--shifting scaled|tangential] [--json]`
+//!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--cfl 0.2] [--periods 10]
+//!  [--wavelengths 1] [--gauges 48] [--threads N] [--corrected] [--shifting scaled|tangential] [--json]`
 //!
 //! Set-up: the default case's wave (H = 0.04 m, T = 0.8 s, depth d = 0.3 m, g = 9.81 m/s^2),
 //! wavenumber k from the linear dispersion relation `omega^2 = g k tanh(k d)`; the domain is
@@ -15,7 +15,7 @@
 //! with the wall velocity. The default case's numerics: Wendland C2, `h = coefh sqrt(2) dp`
 //! (coefh 1.3), `c0 = coefsound sqrt(g d)` (coefsound 10), artificial viscosity alpha = 0.01
 //! (`--laminar NU`: laminar viscosity NU m^2/s instead), Fourtakas density diffusion
-//! delta = 0.1, Symplectic, CFL 0.2, no shifting, the conservative pressure gradient
+//! delta = 0.1, Symplectic, CFL 0.2 (`--cfl`), no shifting, the conservative pressure gradient
 //! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`; `--shifting`: particle
 //! shifting with DualSPHysics's defaults and the given surface treatment).
 //!
@@ -235,6 +235,7 @@ fn simulate<V: Viscosity + Default>(
     diffusion: Fourtakas,
     form: PressureGradient,
     shifting: Option<Shifting>,
+    cfl: f64,
     end: f64,
     rec: &mut GaugeRecorder<f64, 2>,
 ) -> Result<Series, Box<dyn std::error::Error>> {
@@ -244,7 +245,8 @@ fn simulate<V: Viscosity + Default>(
             .viscosity(visc)
             .diffusion(diffusion)
             .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity))
-            .pressure_gradient(form);
+            .pressure_gradient(form)
+            .cfl(cfl);
     let mut s = match shifting {
         Some(sh) => s.shifting(sh),
         None => s,
@@ -280,6 +282,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let delta = arg(&args, "--delta", 0.1);
     let coefh = arg(&args, "--coefh", 1.3);
     let coefsound = arg(&args, "--coefsound", 10.0);
+    let cfl = arg(&args, "--cfl", 0.2);
     let periods = arg(&args, "--periods", 10.0);
     let nwav = arg(&args, "--wavelengths", 1.0).round().max(1.0) as usize;
     let n_gauges = arg(&args, "--gauges", 48.0).round().max(8.0) as usize;
@@ -352,6 +355,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             diffusion,
             form,
             shifting,
+            cfl,
             end,
             &mut rec,
         )?
@@ -362,6 +366,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             diffusion,
             form,
             shifting,
+            cfl,
             end,
             &mut rec,
         )?
@@ -469,6 +474,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("delta", delta),
         ("coefh", coefh),
         ("coefsound", coefsound),
+        ("cfl", cfl),
         ("wavelengths", nwav as f64),
         ("periods", periods),
         (
