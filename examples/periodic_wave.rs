@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example periodic_wave -- [--dp 0.02] [--alpha 0.01] [--delta 0.1]
 //!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--cfl 0.2] [--periods 10]
-//!  [--wavelengths 1] [--gauges 48] [--threads N] [--corrected] [--shifting scaled|tangential] [--json]`
+//!  [--wavelengths 1] [--gauges 48] [--threads N] [--c4] [--corrected] [--shifting scaled|tangential] [--json]`
 //!
 //! Set-up: the default case's wave (H = 0.04 m, T = 0.8 s, depth d = 0.3 m, g = 9.81 m/s^2),
 //! wavenumber k from the linear dispersion relation `omega^2 = g k tanh(k d)`; the domain is
@@ -17,7 +17,8 @@
 //! (`--laminar NU`: laminar viscosity NU m^2/s instead), Fourtakas density diffusion
 //! delta = 0.1, Symplectic, CFL 0.2 (`--cfl`), no shifting, the conservative pressure gradient
 //! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`; `--shifting`: particle
-//! shifting with DualSPHysics's defaults and the given surface treatment).
+//! shifting with DualSPHysics's defaults and the given surface treatment; `--c4`: the
+//! Wendland C4 kernel instead of C2, same h).
 //!
 //! Initial state, linear Airy theory (Dean & Dalrymple 1991, sections 4.4-4.6), `a = H/2`,
 //! `omega = 2 pi / T`, `theta = k x0 - omega t` at `t = 0`, `(x0, z0)` the rest position
@@ -90,7 +91,7 @@
 //! twice the amplitude's rate: wave energy going into particle-scale motion.
 
 use sphwave::integrator::Symplectic;
-use sphwave::kernel::WendlandC2;
+use sphwave::kernel::{Kernel, WendlandC2, WendlandC4};
 use sphwave::neighbours::Axis;
 use sphwave::operators::SphOperators;
 use sphwave::particles::{ParticleKind, Particles};
@@ -196,6 +197,15 @@ fn airy_particles(
 /// The solver's particles, smoothing length, equation of state and domain.
 type Setup = (Particles<f64, 2>, f64, Tait, [Axis<f64>; 2]);
 
+/// The run's options besides the viscosity and the diffusion.
+#[derive(Clone, Copy)]
+struct Options {
+    form: PressureGradient,
+    shifting: Option<Shifting>,
+    cfl: f64,
+    end: f64,
+}
+
 /// What [`simulate`] returns: the kinetic energies and their noise parts (J/m) at every
 /// sample, the steps, and the simulation's wall time (s).
 type Series = (Vec<f64>, Vec<f64>, usize, f64);
@@ -229,17 +239,20 @@ fn kinetic_energies(p: &Particles<f64, 2>, h: f64) -> (f64, f64) {
 /// sampling the gauges of `rec`, the fluid's kinetic energy (J/m) and its noise part
 /// ([`kinetic_energies`]) at every sample; returns both energies, the steps and the wall
 /// time (s).
-fn simulate<V: Viscosity + Default>(
+fn simulate<K: Kernel, V: Viscosity + Default>(
     (particles, h, eos, domain): Setup,
     visc: V,
     diffusion: Fourtakas,
-    form: PressureGradient,
-    shifting: Option<Shifting>,
-    cfl: f64,
-    end: f64,
+    opts: &Options,
     rec: &mut GaugeRecorder<f64, 2>,
 ) -> Result<Series, Box<dyn std::error::Error>> {
-    let s: SolverBuilder<2, WendlandC2, V, Symplectic, Fourtakas, f64> =
+    let Options {
+        form,
+        shifting,
+        cfl,
+        end,
+    } = *opts;
+    let s: SolverBuilder<2, K, V, Symplectic, Fourtakas, f64> =
         SolverBuilder::new(particles, h, eos, domain)
             .gravity([0.0, -G])
             .viscosity(visc)
@@ -348,28 +361,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let builder = (particles, h, eos, domain);
     let diffusion = Fourtakas::new(delta)?;
     let end = periods * PERIOD;
-    let (ke, noise, steps, wall_s) = if nu > 0.0 {
-        simulate(
-            builder,
-            Laminar::new(nu)?,
-            diffusion,
-            form,
-            shifting,
-            cfl,
-            end,
-            &mut rec,
-        )?
-    } else {
-        simulate(
+    let opts = Options {
+        form,
+        shifting,
+        cfl,
+        end,
+    };
+    let c4 = args.iter().any(|a| a == "--c4");
+    let (ke, noise, steps, wall_s) = match (c4, nu > 0.0) {
+        (false, true) => {
+            simulate::<WendlandC2, _>(builder, Laminar::new(nu)?, diffusion, &opts, &mut rec)?
+        }
+        (true, true) => {
+            simulate::<WendlandC4, _>(builder, Laminar::new(nu)?, diffusion, &opts, &mut rec)?
+        }
+        (false, false) => simulate::<WendlandC2, _>(
             builder,
             Artificial::new(alpha, 1.0)?,
             diffusion,
-            form,
-            shifting,
-            cfl,
-            end,
+            &opts,
             &mut rec,
-        )?
+        )?,
+        (true, false) => simulate::<WendlandC4, _>(
+            builder,
+            Artificial::new(alpha, 1.0)?,
+            diffusion,
+            &opts,
+            &mut rec,
+        )?,
     };
 
     // First harmonic at each sample (harmonic nwav of the domain: wavenumber k).
@@ -475,6 +494,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("coefh", coefh),
         ("coefsound", coefsound),
         ("cfl", cfl),
+        ("wendland_c4", f64::from(u8::from(c4))),
         ("wavelengths", nwav as f64),
         ("periods", periods),
         (
