@@ -838,3 +838,21 @@ fn out_that_cannot_be_written_is_refused_before_the_run() {
     assert_eq!(tree(&dir), vec![file.clone()]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn wendland_c4_validates_with_symplectic_and_is_refused_with_verlet() {
+    let c4 = set(&default_case(), "numerics", "kernel", "\"wendland_c4\"");
+    let dir = tmp("c4");
+    let case = write_case(&dir, &c4);
+    let o = sphwave(&["validate", case.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let verlet = set(&c4, "numerics", "integrator", "\"verlet\"");
+    assert_rejected(
+        "c4-verlet",
+        &verlet,
+        &[
+            "numerics.integrator",
+            "\"wendland_c4\" runs with \"symplectic\" only",
+        ],
+    );
+}

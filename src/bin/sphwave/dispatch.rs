@@ -3,11 +3,12 @@
 //! supported product is kept small:
 //!
 //! - 2D: kernel {Wendland C2, cubic spline} x viscosity {laminar, artificial} x diffusion
-//!   {Fourtakas, Molteni-Colagrossi, none} x integrator {Symplectic, Verlet} (24);
+//!   {Fourtakas, Molteni-Colagrossi, none} x integrator {Symplectic, Verlet} (24), and
+//!   Wendland C4 with Symplectic x viscosity x diffusion (6);
 //! - 3D: Wendland C2 + Symplectic + Fourtakas, viscosity {laminar, artificial} (2);
 //!
 //! each in f64, and in f32 (`numerics.precision`) the Wendland C2 + Symplectic ones (6 in 2D,
-//! 2 in 3D; [`f32_supported`](crate::validate::f32_supported)), 34 in all.
+//! 2 in 3D; [`f32_supported`](crate::validate::f32_supported)), 40 in all.
 //!
 //! Validation ([`crate::validate`]) rejects the other 3D combinations, and f32 in the
 //! combinations without an f32 build, naming the field.
@@ -17,7 +18,7 @@ use crate::validate::{
 };
 use sphwave::Real;
 use sphwave::integrator::{Integrator, Symplectic, Verlet};
-use sphwave::kernel::{CubicSpline, Kernel, WendlandC2};
+use sphwave::kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 use sphwave::physics::{
     Artificial, DensityDiffusion, Fourtakas, Laminar, MolteniColagrossi, NoDiffusion, Viscosity,
 };
@@ -108,6 +109,10 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
                 }
                 (false, KernelName::CubicSpline, IntegName::Verlet) => {
                     with_visc!(2, $setup, CubicSpline, Verlet, f64)
+                }
+                // Validation refuses Wendland C4 with Verlet.
+                (false, KernelName::WendlandC4, _) => {
+                    with_visc!(2, $setup, WendlandC4, Symplectic, f64)
                 }
             }
         };

@@ -7,7 +7,7 @@ use crate::case::{Case, WaveSection};
 use sphwave::ConfigError;
 use sphwave::calibration::{FocusedGroup, Record};
 use sphwave::error::Num;
-use sphwave::kernel::{CubicSpline, WendlandC2};
+use sphwave::kernel::{CubicSpline, WendlandC2, WendlandC4};
 use sphwave::scene::DamBreak;
 use sphwave::solver::{BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment};
 use sphwave::tank::{Absorber, Drive, Sides, WaveTank};
@@ -24,6 +24,8 @@ pub enum KernelName {
     WendlandC2,
     /// [`CubicSpline`].
     CubicSpline,
+    /// [`WendlandC4`] (2D, Symplectic).
+    WendlandC4,
 }
 
 /// Viscosity choice with its coefficient.
@@ -350,8 +352,11 @@ fn apply<C: Clone>(p: &mut Problems, config: &mut C, f: impl FnOnce(C) -> Result
 }
 
 /// Supported type combinations (see `dispatch.rs`): in 3D only Wendland C2 + Symplectic with
-/// Fourtakas diffusion.
+/// Fourtakas diffusion; Wendland C4 with Symplectic only.
 fn check_combination(p: &mut Problems, dim: usize, plan: (KernelName, DiffName, IntegName)) {
+    if dim == 2 && plan.0 == KernelName::WendlandC4 && plan.2 != IntegName::Symplectic {
+        p.push("numerics.integrator: \"wendland_c4\" runs with \"symplectic\" only");
+    }
     if dim == 3 {
         if plan.0 != KernelName::WendlandC2 {
             p.push("numerics.kernel: 3D cases support \"wendland_c2\" only");
@@ -386,10 +391,11 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         &mut p,
         "numerics.kernel",
         &n.kernel,
-        &["wendland_c2", "cubic_spline"],
+        &["wendland_c2", "cubic_spline", "wendland_c4"],
     )
     .map(|k| match k {
         "cubic_spline" => KernelName::CubicSpline,
+        "wendland_c4" => KernelName::WendlandC4,
         _ => KernelName::WendlandC2,
     });
     let visc = match choice(
@@ -791,6 +797,7 @@ fn dam_break_for<const D: usize>(
     };
     d = match kernel {
         Some(KernelName::CubicSpline) => d.for_kernel::<CubicSpline>(),
+        Some(KernelName::WendlandC4) => d.for_kernel::<WendlandC4>(),
         _ => d.for_kernel::<WendlandC2>(),
     };
     if let Some(dp) = n.dp {
@@ -1055,6 +1062,7 @@ fn tank_for<const D: usize>(
     };
     tank = match kernel {
         Some(KernelName::CubicSpline) => tank.for_kernel::<CubicSpline>(),
+        Some(KernelName::WendlandC4) => tank.for_kernel::<WendlandC4>(),
         _ => tank.for_kernel::<WendlandC2>(),
     };
     apply(p, &mut tank, |x| x.depth(depth));
