@@ -197,6 +197,23 @@ fn airy_particles(
 /// The solver's particles, smoothing length, equation of state and domain.
 type Setup = (Particles<f64, 2>, f64, Tait, [Axis<f64>; 2]);
 
+/// [`simulate`] with kernel `K` and laminar viscosity `nu` when `nu > 0`, else the artificial
+/// viscosity `alpha`.
+fn simulate_with<K: Kernel>(
+    setup: Setup,
+    nu: f64,
+    alpha: f64,
+    diffusion: Fourtakas,
+    opts: &Options,
+    rec: &mut GaugeRecorder<f64, 2>,
+) -> Result<Series, Box<dyn std::error::Error>> {
+    if nu > 0.0 {
+        simulate::<K, _>(setup, Laminar::new(nu)?, diffusion, opts, rec)
+    } else {
+        simulate::<K, _>(setup, Artificial::new(alpha, 1.0)?, diffusion, opts, rec)
+    }
+}
+
 /// The run's options besides the viscosity and the diffusion.
 #[derive(Clone, Copy)]
 struct Options {
@@ -368,27 +385,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         end,
     };
     let c4 = args.iter().any(|a| a == "--c4");
-    let (ke, noise, steps, wall_s) = match (c4, nu > 0.0) {
-        (false, true) => {
-            simulate::<WendlandC2, _>(builder, Laminar::new(nu)?, diffusion, &opts, &mut rec)?
-        }
-        (true, true) => {
-            simulate::<WendlandC4, _>(builder, Laminar::new(nu)?, diffusion, &opts, &mut rec)?
-        }
-        (false, false) => simulate::<WendlandC2, _>(
-            builder,
-            Artificial::new(alpha, 1.0)?,
-            diffusion,
-            &opts,
-            &mut rec,
-        )?,
-        (true, false) => simulate::<WendlandC4, _>(
-            builder,
-            Artificial::new(alpha, 1.0)?,
-            diffusion,
-            &opts,
-            &mut rec,
-        )?,
+    let (ke, noise, steps, wall_s) = if c4 {
+        simulate_with::<WendlandC4>(builder, nu, alpha, diffusion, &opts, &mut rec)?
+    } else {
+        simulate_with::<WendlandC2>(builder, nu, alpha, diffusion, &opts, &mut rec)?
     };
 
     // First harmonic at each sample (harmonic nwav of the domain: wavenumber k).
