@@ -933,3 +933,79 @@ fn a_run_with_active_absorption_reports_the_paddle_correction() {
     let x = a["final_correction_m"].as_f64().unwrap();
     assert!(x.abs() < 1.3e-3, "{a}");
 }
+
+#[test]
+fn relaxation_zones_validate_and_bad_settings_name_their_field() {
+    let text = std::fs::read_to_string(Path::new(ROOT).join("cases/relaxation.toml")).unwrap();
+    let dir = tmp("relaxation");
+    let case = write_case(&dir, &text);
+    let o = sphwave(&["validate", case.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_rejected(
+        "relax-kind",
+        &set(&text, "tank.generation", "kind", "\"flap\""),
+        &["tank.generation.kind", "\"paddle\"", "\"relaxation\""],
+    );
+    assert_rejected(
+        "relax-width",
+        &set(&text, "tank.generation", "width_over_lambda", "0.0"),
+        &["tank.generation.width_over_lambda", "(0, 10]"],
+    );
+    assert_rejected(
+        "relax-rate",
+        &set(&text, "tank.absorber", "rate", "-1.0"),
+        &["absorber.rate", "> 0"],
+    );
+    assert_rejected(
+        "relax-awas",
+        &set(&text, "tank.awas", "gain", "\"design\""),
+        &["tank.awas", "relaxation"],
+    );
+    // The absorbing zone's rate is not a damping zone's key.
+    let damping = set(&text, "tank.absorber", "kind", "\"damping\"");
+    assert_rejected(
+        "damping-rate",
+        &damping,
+        &["tank.absorber.rate", "not used by a damping zone"],
+    );
+    // Paddle generation takes none of the zone's keys.
+    let paddle = set(&text, "tank.generation", "kind", "\"paddle\"");
+    assert_rejected(
+        "paddle-width",
+        &paddle,
+        &[
+            "tank.generation.width_over_lambda",
+            "not used by the paddle",
+        ],
+    );
+}
+
+#[test]
+fn a_run_with_relaxation_zones_makes_the_wave_at_the_zone_edge() {
+    // Four periods of cases/relaxation.toml, the last two analysed.
+    let text = std::fs::read_to_string(Path::new(ROOT).join("cases/relaxation.toml")).unwrap();
+    let text = set(&text, "", "end_time", "3.2");
+    let text = set(&text, "gauges", "analysis_periods", "2.0");
+    let text = set(&text, "output", "plots", "false");
+    let dir = tmp("relaxation-run");
+    let case = write_case(&dir, &text);
+    let out = dir.join("out");
+    let o = sphwave(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let g = &v["gauges"][0];
+    println!("{g}");
+    // Measured 1.0201 of the target at 1 wavelength (the zone's edge), phase error
+    // -0.022 rad; margins 0.02 and 0.06 rad (tests/tank_relaxation.rs).
+    let a = g["amp_ratio"].as_f64().unwrap();
+    assert!((a - 1.0201).abs() < 0.02, "{g}");
+    let ph = g["phase_error_rad"].as_f64().unwrap();
+    assert!((ph + 0.022).abs() < 0.06, "{g}");
+}

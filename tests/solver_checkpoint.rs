@@ -351,6 +351,42 @@ fn resume_2d_tank_with_active_absorption() {
     assert!(st.history.len() > 1 && st.speed != 0.0, "{st:?}");
 }
 
+/// A 2D wave tank generating with a relaxation zone (no ramp, so the zone forces from the
+/// first step) and absorbing with another.
+fn relaxation_tank() -> S<2, Symplectic, f64> {
+    use sphwave::tank::{Absorber, RelaxationGeneration, WaveTank};
+    let mut scene = WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .ramp_periods(0.0)
+        .unwrap()
+        .relaxation_generation(Some(RelaxationGeneration::default()))
+        .unwrap()
+        .absorber(Absorber::Relaxation {
+            start: 1.0,
+            end: 2.0,
+            rate: 10.0,
+        })
+        .unwrap()
+        .build::<f64>()
+        .unwrap();
+    scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn resume_2d_tank_with_relaxation_zones() {
+    resume_is_bitwise(relaxation_tank, 400, When::BetweenRebuilds);
+}
+
 #[test]
 fn resume_2d_f32_verlet_mdbc() {
     let o = Opts {

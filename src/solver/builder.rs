@@ -1,6 +1,9 @@
 //! Building a [`Solver`]: parameters, validation, buffers.
 
-use super::{BoundaryMethod, DampingZone, Motion, PressureGradient, RunStats, Shifting, Solver};
+use super::{
+    BoundaryMethod, DampingZone, Motion, PressureGradient, RelaxationZone, RunStats, Shifting,
+    Solver,
+};
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
 use crate::integrator::Integrator;
@@ -47,6 +50,7 @@ pub struct SolverBuilder<const D: usize, K, V, I, F, T: Real> {
     awas: Option<super::Awas<D>>,
     boundary: BoundaryMethod,
     damping: Vec<DampingZone>,
+    relaxation: Vec<RelaxationZone>,
     shifting: Option<Shifting>,
     pressure_gradient: PressureGradient,
     skin: f64,
@@ -85,6 +89,7 @@ impl<
             awas: None,
             boundary: BoundaryMethod::Dbc,
             damping: Vec::new(),
+            relaxation: Vec::new(),
             shifting: None,
             pressure_gradient: PressureGradient::Conservative,
             skin: DEFAULT_SKIN,
@@ -154,6 +159,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Adds a damping zone along the first axis (DualSPHysics `JDsDamping.cpp`; Nunziata 2025, eq. 4.4).
     pub fn damping(mut self, zone: DampingZone) -> Self {
         self.damping.push(zone);
+        self
+    }
+
+    /// Adds a relaxation zone along the first axis (Altomare et al. 2018; see
+    /// [`RelaxationZone`]): applied after every step, after the damping zones, in the order
+    /// added.
+    pub fn relaxation(mut self, zone: RelaxationZone) -> Self {
+        self.relaxation.push(zone);
         self
     }
 
@@ -402,6 +415,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             motions: self.motions,
             awas: self.awas.map(|a| (a, super::AwasState::default())),
             damping: self.damping,
+            relaxation: self.relaxation,
             boundary: self.boundary,
             pressure_gradient: self.pressure_gradient,
             shepard: if self.pressure_gradient == PressureGradient::Corrected {

@@ -351,6 +351,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 format!("{:?}", self.shifting.as_ref().map(|s| s.config)),
             ),
             ("damping zones", format!("{:?}", self.damping)),
+            ("relaxation zones", format!("{:?}", self.relaxation)),
             ("motion count", self.motions.len().to_string()),
             (
                 "active absorption (motion, gain, start, drift time, gauge offset, delay, mean window)",

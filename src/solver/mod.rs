@@ -29,6 +29,7 @@ mod interaction;
 mod motion;
 pub mod presets;
 mod pressure_gradient;
+mod relaxation;
 mod shifting;
 mod simd;
 mod stats;
@@ -43,6 +44,7 @@ pub use checkpoint::{CHECKPOINT_FORMAT_VERSION, CHECKPOINT_MAGIC, CheckpointErro
 pub use damping::DampingZone;
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
 pub use pressure_gradient::{CORRECTED_MIN_DETERMINANT, CORRECTED_MIN_SHEPARD, PressureGradient};
+pub use relaxation::{RelaxationWeight, RelaxationZone};
 pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
 pub use simd::{SimdPath, set_baseline_simd_only, set_simd_path, simd_path};
 pub use stats::{PhaseTimes, RunStats};
@@ -90,6 +92,7 @@ pub struct Solver<
     /// Active absorption on one of the motions, and its state.
     awas: Option<(Awas<D>, AwasState)>,
     damping: Vec<DampingZone>,
+    relaxation: Vec<RelaxationZone>,
     boundary: BoundaryMethod,
     pressure_gradient: PressureGradient,
     /// Under the corrected pressure gradient, every particle's Shepard sum (else empty).
@@ -154,6 +157,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         let t2 = Instant::now();
         self.stats.phases.shifting += (t2 - t1).as_secs_f64();
         self.apply_damping(dt);
+        self.apply_relaxation(dt);
         self.wrap_periodic();
         self.time += dt;
         self.stats.steps += 1;
@@ -481,20 +485,32 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             return;
         }
         let zones = &self.damping;
-        let p = &mut self.particles;
-        p.vel
-            .par_iter_mut()
-            .zip(p.pos.par_iter())
-            .zip(p.kind.par_iter())
-            .for_each(|((v, x), k)| {
-                if k.is_fluid() {
-                    let x0 = x[0].to_f64_lossless();
-                    let f: f64 = zones.iter().map(|z| z.factor(x0, dt)).product();
-                    if f != 1.0 {
-                        *v *= T::lit(f);
-                    }
-                }
-            });
+        for_each_fluid_velocity(&mut self.particles, |v, x| {
+            let x0 = x[0].to_f64_lossless();
+            let f: f64 = zones.iter().map(|z| z.factor(x0, dt)).product();
+            if f != 1.0 {
+                *v *= T::lit(f);
+            }
+        });
+    }
+
+    /// Relaxes fluid velocities inside the relaxation zones after a step of `dt` (s) that
+    /// ends at `self.time + dt` (see [`RelaxationZone`]).
+    fn apply_relaxation(&mut self, dt: f64) {
+        if self.relaxation.is_empty() {
+            return;
+        }
+        let zones = &self.relaxation;
+        let t = self.time + dt;
+        for_each_fluid_velocity(&mut self.particles, |v, x| {
+            let at = (x[0].to_f64_lossless(), x[D - 1].to_f64_lossless());
+            let before = (v[0].to_f64_lossless(), v[D - 1].to_f64_lossless());
+            let uw = zones.iter().fold(before, |uw, z| z.relax(at, uw, t, dt));
+            if uw != before {
+                v[0] = T::lit(uw.0);
+                v[D - 1] = T::lit(uw.1);
+            }
+        });
     }
 
     fn wrap_periodic(&mut self) {
@@ -817,4 +833,21 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     fn time(&self) -> f64 {
         self.time
     }
+}
+
+/// Calls `f(velocity, position)` for every fluid particle, in parallel (each particle on its
+/// own: the result does not depend on the thread count).
+fn for_each_fluid_velocity<T: Real, const D: usize>(
+    p: &mut Particles<T, D>,
+    f: impl Fn(&mut Vector<T, D>, &Vector<T, D>) + Sync + Send,
+) {
+    p.vel
+        .par_iter_mut()
+        .zip(p.pos.par_iter())
+        .zip(p.kind.par_iter())
+        .for_each(|((v, x), k)| {
+            if k.is_fluid() {
+                f(v, x);
+            }
+        });
 }

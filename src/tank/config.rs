@@ -28,6 +28,19 @@ pub(super) fn on_lattice(x: f64, dp: f64) -> f64 {
 /// [`crate::tank::reflection_least_squares`]).
 pub const DEFAULT_GAUGES: [f64; 8] = [0.5, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0];
 
+/// Checks an absorbing zone's extent (wavelengths): `start > 0`, `end > start`.
+fn zone_extent(start: f64, end: f64) -> Result<(), ConfigError> {
+    require_positive("absorber.start", start)?;
+    if !(end.is_finite() && end > start) {
+        return Err(ConfigError::out_of_range(
+            "absorber.end",
+            end,
+            format!("finite and > absorber.start = {start}"),
+        ));
+    }
+    Ok(())
+}
+
 /// What drives the paddle.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Drive {
@@ -62,6 +75,18 @@ pub enum Absorber {
         /// Strength (1/s): 10 suits a zone one wavelength long, 5 two (Nunziata 2025,
         /// section 4.3.2).
         beta: f64,
+    },
+    /// A relaxation zone (Jacobsen, Fuhrman & Fredsøe 2012's weight, see
+    /// [`crate::solver::RelaxationZone`]) from `start` to `end` (in wavelengths from the
+    /// paddle) relaxing the fluid towards rest at `rate` (1/s); the end wall is at `end`.
+    Relaxation {
+        /// Start of the zone (wavelengths).
+        start: f64,
+        /// End of the zone and the end wall (wavelengths).
+        end: f64,
+        /// Relaxation rate (1/s;
+        /// [`crate::solver::RelaxationZone::DEFAULT_ABSORBING_RATE`] by default in case files).
+        rate: f64,
     },
     /// A plane beach rising from the bed at `toe` (wavelengths from the paddle) with slope
     /// `slope` (vertical over horizontal, 0.1 for 1:10), to `freeboard` above the still water
@@ -113,6 +138,7 @@ pub struct WaveTank<const D: usize> {
     pub(super) support: f64,
     pub(super) stop: Option<f64>,
     pub(super) awas: Option<super::awas::AwasSettings>,
+    pub(super) generation: Option<super::relaxation::RelaxationGeneration>,
 }
 
 impl<const D: usize> WaveTank<D> {
@@ -167,6 +193,7 @@ impl<const D: usize> WaveTank<D> {
             support: 2.0,
             stop: None,
             awas: None,
+            generation: None,
         })
     }
 
@@ -261,15 +288,12 @@ impl<const D: usize> WaveTank<D> {
                 require_positive("absorber.end", end)?;
             }
             Absorber::Damping { start, end, beta } => {
-                require_positive("absorber.start", start)?;
-                if !(end.is_finite() && end > start) {
-                    return Err(ConfigError::out_of_range(
-                        "absorber.end",
-                        end,
-                        format!("finite and > absorber.start = {start}"),
-                    ));
-                }
+                zone_extent(start, end)?;
                 require_positive("absorber.beta", beta)?;
+            }
+            Absorber::Relaxation { start, end, rate } => {
+                zone_extent(start, end)?;
+                require_positive("absorber.rate", rate)?;
             }
             Absorber::Beach { toe, slope } => {
                 require_positive("absorber.toe", toe)?;
@@ -375,6 +399,23 @@ impl<const D: usize> WaveTank<D> {
         self
     }
 
+    /// Wave generation by a relaxation zone instead of the moving paddle (`None`, the default:
+    /// the paddle moves). With a zone the paddle stays at rest as a wall; AWAS and motion files
+    /// are refused by [`WaveTank::build`].
+    ///
+    /// # Errors
+    /// [`ConfigError`] from [`super::RelaxationGeneration::validate`].
+    pub fn relaxation_generation(
+        mut self,
+        generation: Option<super::relaxation::RelaxationGeneration>,
+    ) -> Result<Self, ConfigError> {
+        if let Some(g) = &generation {
+            g.validate()?;
+        }
+        self.generation = generation;
+        Ok(self)
+    }
+
     /// Length of the generated paddle signal (s; default 20 periods): after it the paddle
     /// holds its last position.
     ///
@@ -469,7 +510,9 @@ impl<const D: usize> WaveTank<D> {
                     Absorber::None => x <= 5.0,
                     // Not on the end wall itself.
                     Absorber::Wall { end } => x < end,
-                    Absorber::Damping { start, .. } => x <= start,
+                    Absorber::Damping { start, .. } | Absorber::Relaxation { start, .. } => {
+                        x <= start
+                    }
                     Absorber::Beach { toe, .. } => x <= toe,
                 };
                 DEFAULT_GAUGES.into_iter().filter(|&x| before(x)).collect()
@@ -547,14 +590,32 @@ impl<const D: usize> WaveTank<D> {
             if self.kind != PaddleKind::Piston {
                 return Err(ConfigError::Invalid {
                     field: "tank.awas".into(),
-                    reason: "active absorption is implemented for a piston paddle only                              (tank.paddle = \"piston\")"
+                    reason: "active absorption is implemented for a piston paddle only (tank.paddle = \"piston\")"
                         .into(),
                 });
             }
             if matches!(self.drive, Drive::Series(_)) {
                 return Err(ConfigError::Invalid {
                     field: "tank.awas".into(),
-                    reason: "active absorption needs the target elevation, which a motion file                              does not give (wave.kind = \"motion_file\")"
+                    reason: "active absorption needs the target elevation, which a motion file does not give (wave.kind = \"motion_file\")"
+                        .into(),
+                });
+            }
+        }
+        if self.generation.is_some() {
+            if self.awas.is_some() {
+                return Err(ConfigError::Invalid {
+                    field: "tank.awas".into(),
+                    reason: "active absorption moves the paddle, which a generating relaxation \
+                             zone holds at rest (tank.generation.kind = \"relaxation\")"
+                        .into(),
+                });
+            }
+            if matches!(self.drive, Drive::Series(_)) {
+                return Err(ConfigError::Invalid {
+                    field: "tank.generation".into(),
+                    reason: "a relaxation zone needs the target wave, which a motion file does \
+                             not give (wave.kind = \"motion_file\")"
                         .into(),
                 });
             }

@@ -28,6 +28,7 @@ mod awas;
 mod config;
 mod flume;
 mod geometry;
+mod relaxation;
 mod scene;
 
 pub use analysis::{
@@ -36,4 +37,5 @@ pub use analysis::{
 pub use awas::{AwasGain, AwasSettings};
 pub use config::{Absorber, DEFAULT_GAUGES, Drive, Sides, WaveTank};
 pub use flume::SphFlume;
+pub use relaxation::RelaxationGeneration;
 pub use scene::{TankScene, TankSize};

@@ -12,7 +12,8 @@ use crate::physics::{DensityDiffusion, Tait, Viscosity};
 use crate::probe::SurfaceGauge;
 use crate::real::Real;
 use crate::solver::{
-    Awas, BoundaryMethod, DampingZone, Motion, Rotation, SeriesTranslation, Slip, SolverBuilder,
+    Awas, BoundaryMethod, DampingZone, Motion, RelaxationZone, Rotation, SeriesTranslation, Slip,
+    SolverBuilder,
 };
 use crate::wave::dispersion::LinearWave;
 use crate::wave::motion_file::MotionSeries;
@@ -50,6 +51,9 @@ pub struct TankScene<T: Real, const D: usize> {
     pub signal: MotionSeries,
     /// The damping zone, if the absorber is one.
     pub damping: Option<DampingZone>,
+    /// The relaxation zones: the generating zone (if the tank generates with one) and the
+    /// absorbing zone (if the absorber is one), in that order.
+    pub relaxation: Vec<RelaxationZone>,
     /// Positions of the free-surface gauges (m from the paddle).
     pub gauge_x: Vec<f64>,
     /// The free-surface gauges, kernel-sum threshold [`WaveTank::gauge_threshold`]: 0.5 by
@@ -103,6 +107,7 @@ struct Resolved<const D: usize> {
     paddle: PaddleConfig,
     signal: MotionSeries,
     damping: Option<DampingZone>,
+    relaxation: Vec<RelaxationZone>,
     gauge_x: Vec<f64>,
     gauges: Vec<SurfaceGauge<D>>,
     motion: Box<dyn Motion<D>>,
@@ -134,11 +139,22 @@ impl<const D: usize> WaveTank<D> {
             None => paddle,
         };
         let signal = self.signal(&paddle)?;
+        // A generating relaxation zone holds the paddle at rest.
+        let signal = match self.generation {
+            Some(_) => MotionSeries::new(signal.time().to_vec(), vec![0.0; signal.time().len()])?,
+            None => signal,
+        };
         let stroke = signal.position().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         check_paddle_speed(&signal, eos.c0())?;
         let freeboard = self
             .freeboard
             .unwrap_or((2.0 * self.height).max(0.2 * depth));
+        let mut relaxation = Vec::new();
+        if let Some(g) = &self.generation {
+            relaxation.push(super::relaxation::generating_zone(
+                self, g, &paddle, &wave, depth,
+            )?);
+        }
         let (length, damping, beach) = match self.absorber {
             Absorber::None => (5.0 * lambda, None, None),
             Absorber::Wall { end } => (end * lambda, None, None),
@@ -147,6 +163,14 @@ impl<const D: usize> WaveTank<D> {
                 Some(DampingZone::new(start * lambda, end * lambda, beta)?),
                 None,
             ),
+            Absorber::Relaxation { start, end, rate } => {
+                relaxation.push(super::relaxation::absorbing_zone(
+                    start * lambda,
+                    end * lambda,
+                    rate,
+                )?);
+                (end * lambda, None, None)
+            }
             Absorber::Beach { toe, slope } => {
                 let x_toe = toe * lambda;
                 (
@@ -192,7 +216,7 @@ impl<const D: usize> WaveTank<D> {
                 "tank.absorber.end_over_lambda = {} wavelengths of {lambda:.4e} m (wave.period)",
                 crate::error::Num(end)
             ),
-            Absorber::Damping { end, .. } => format!(
+            Absorber::Damping { end, .. } | Absorber::Relaxation { end, .. } => format!(
                 "tank.absorber.end_over_lambda = {} wavelengths of {lambda:.4e} m (wave.period)",
                 crate::error::Num(end)
             ),
@@ -276,6 +300,7 @@ impl<const D: usize> WaveTank<D> {
             paddle,
             signal,
             damping,
+            relaxation,
             gauge_x,
             gauges,
             motion,
@@ -304,6 +329,7 @@ impl<const D: usize> WaveTank<D> {
             paddle: r.paddle,
             signal: r.signal,
             damping: r.damping,
+            relaxation: r.relaxation,
             gauge_x: r.gauge_x,
             gauges: r.gauges,
             length: r.layout.length,
@@ -383,7 +409,7 @@ impl<const D: usize> WaveTank<D> {
             Particles::new(),
             (r.h, r.eos, domain, self.g),
             (r.motion, r.awas),
-            r.damping,
+            (r.damping, r.relaxation),
         ))
     }
 
@@ -434,7 +460,7 @@ fn tank_builder<const D: usize, K, V, I, F, T>(
     particles: Particles<T, D>,
     (h, eos, domain, g): (f64, Tait, [Axis<f64>; D], f64),
     (motion, awas): (Box<dyn Motion<D>>, Option<Awas<D>>),
-    damping: Option<DampingZone>,
+    (damping, relaxation): (Option<DampingZone>, Vec<RelaxationZone>),
 ) -> SolverBuilder<D, K, V, I, F, T>
 where
     T: Real,
@@ -454,6 +480,9 @@ where
     }
     if let Some(a) = awas {
         b = b.awas(a);
+    }
+    for z in relaxation {
+        b = b.relaxation(z);
     }
     b
 }
@@ -510,7 +539,7 @@ impl<T: Real, const D: usize> TankScene<T, D> {
             particles,
             (self.h, self.eos, self.domain, self.g),
             (motion, self.awas.take()),
-            self.damping,
+            (self.damping, self.relaxation.clone()),
         ))
     }
 

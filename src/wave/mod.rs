@@ -34,6 +34,7 @@ pub mod absorption;
 pub mod airy;
 pub mod bound;
 pub mod dispersion;
+pub mod kinematics;
 pub mod motion_file;
 pub mod paddle;
 pub mod spectrum;
@@ -44,6 +45,7 @@ pub mod validity;
 
 pub use airy::AiryWave;
 pub use dispersion::{LinearWave, evanescent_wavenumbers, wavenumber};
+pub use kinematics::{Ramped, WaveKinematics};
 pub use motion_file::{MotionFileError, MotionSeries};
 pub use paddle::{PaddleConfig, PaddleKind, PaddleOrder};
 pub use spectrum::{JonswapNormalisation, Spectrum};

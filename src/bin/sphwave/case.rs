@@ -58,6 +58,23 @@ pub struct TankSection {
     pub absorber: Option<AbsorberSection>,
     /// Active wave absorption at the piston.
     pub awas: Option<AwasSection>,
+    /// What generates the waves: the paddle (default) or a relaxation zone.
+    pub generation: Option<GenerationSection>,
+}
+
+/// `[tank.generation]`: the moving paddle, or a relaxation zone in front of a paddle at rest
+/// (docs/absorption.md, "Relaxation zones").
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GenerationSection {
+    /// `paddle` (default) or `relaxation`.
+    pub kind: Option<String>,
+    /// Zone length from the paddle (wavelengths; default 1).
+    pub width_over_lambda: Option<f64>,
+    /// Relaxation rate (1/s; default 1000).
+    pub rate: Option<f64>,
+    /// Relax the vertical velocity too (default false).
+    pub vertical: Option<bool>,
 }
 
 /// `[tank.awas]`: active wave absorption at the piston (docs/absorption.md).
@@ -82,14 +99,16 @@ pub struct AwasSection {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AbsorberSection {
-    /// `damping` (default), `beach` or `none`.
+    /// `damping` (default), `relaxation`, `beach` or `none`.
     pub kind: Option<String>,
-    /// Damping zone start (wavelengths from the paddle; default 3).
+    /// Damping or relaxation zone start (wavelengths from the paddle; default 3).
     pub start_over_lambda: Option<f64>,
-    /// Damping zone end = end wall (wavelengths; default 5); with `none`, the end wall.
+    /// Zone end = end wall (wavelengths; default 5); with `none`, the end wall.
     pub end_over_lambda: Option<f64>,
     /// Damping strength (1/s; default 5).
     pub beta: Option<f64>,
+    /// Relaxation rate of a `relaxation` absorber (1/s; default 10).
+    pub rate: Option<f64>,
     /// Beach toe (wavelengths).
     pub toe_over_lambda: Option<f64>,
     /// Beach slope (rise over run, e.g. 0.1).

@@ -3,14 +3,16 @@
 //! checks ([`ConfigError`]) are reused by calling its setters on a copy, and their field names
 //! are mapped onto the TOML paths ([`toml_path`]).
 
-use crate::case::{AwasSection, Case, WaveSection};
+use crate::case::{AwasSection, Case, GenerationSection, WaveSection};
 use sphwave::ConfigError;
 use sphwave::calibration::{FocusedGroup, Record};
 use sphwave::error::Num;
 use sphwave::kernel::{CubicSpline, WendlandC2, WendlandC4};
 use sphwave::scene::DamBreak;
 use sphwave::solver::{BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment};
-use sphwave::tank::{Absorber, AwasGain, AwasSettings, Drive, Sides, WaveTank};
+use sphwave::tank::{
+    Absorber, AwasGain, AwasSettings, Drive, RelaxationGeneration, Sides, WaveTank,
+};
 use sphwave::wave::synthesis::{Band, focused_group, random_sea};
 use sphwave::wave::{
     G, JonswapNormalisation, LinearWave, MotionSeries, PaddleOrder, Spacing, Spectrum,
@@ -1126,10 +1128,27 @@ fn tank_for<const D: usize>(
                     a.slope.is_some(),
                     "by a damping zone",
                 );
+                p.unused("tank.absorber.rate", a.rate.is_some(), "by a damping zone");
                 Some(Absorber::Damping {
                     start: a.start_over_lambda.unwrap_or(3.0),
                     end: a.end_over_lambda.unwrap_or(5.0),
                     beta: a.beta.unwrap_or(5.0),
+                })
+            }
+            "relaxation" => {
+                for (key, present) in [
+                    ("tank.absorber.beta", a.beta.is_some()),
+                    ("tank.absorber.toe_over_lambda", a.toe_over_lambda.is_some()),
+                    ("tank.absorber.slope", a.slope.is_some()),
+                ] {
+                    p.unused(key, present, "by a relaxation zone");
+                }
+                Some(Absorber::Relaxation {
+                    start: a.start_over_lambda.unwrap_or(3.0),
+                    end: a.end_over_lambda.unwrap_or(5.0),
+                    rate: a
+                        .rate
+                        .unwrap_or(sphwave::solver::RelaxationZone::DEFAULT_ABSORBING_RATE),
                 })
             }
             "beach" => {
@@ -1144,6 +1163,7 @@ fn tank_for<const D: usize>(
                     "by a beach",
                 );
                 p.unused("tank.absorber.beta", a.beta.is_some(), "by a beach");
+                p.unused("tank.absorber.rate", a.rate.is_some(), "by a beach");
                 Some(Absorber::Beach {
                     toe: a.toe_over_lambda.unwrap_or(2.0),
                     slope: a.slope.unwrap_or(0.1),
@@ -1158,6 +1178,7 @@ fn tank_for<const D: usize>(
                     ("tank.absorber.beta", a.beta.is_some()),
                     ("tank.absorber.toe_over_lambda", a.toe_over_lambda.is_some()),
                     ("tank.absorber.slope", a.slope.is_some()),
+                    ("tank.absorber.rate", a.rate.is_some()),
                 ] {
                     p.unused(key, present, "without an absorber");
                 }
@@ -1167,7 +1188,12 @@ fn tank_for<const D: usize>(
                 })
             }
             o => {
-                choice(p, "tank.absorber.kind", o, &["damping", "beach", "none"]);
+                choice(
+                    p,
+                    "tank.absorber.kind",
+                    o,
+                    &["damping", "relaxation", "beach", "none"],
+                );
                 None
             }
         };
@@ -1191,6 +1217,11 @@ fn tank_for<const D: usize>(
     if let Some(a) = &t.awas {
         if let Some(settings) = awas_settings(a, p) {
             tank = tank.awas(settings);
+        }
+    }
+    if let Some(gs) = &t.generation {
+        if let Some(generation) = generation_settings(gs, p) {
+            apply(p, &mut tank, |x| x.relaxation_generation(generation));
         }
     }
     // The paddle signal covers the run plus one period (then the paddle holds still): the
@@ -1220,6 +1251,45 @@ fn tank_for<const D: usize>(
         }
     }
     Some(tank)
+}
+
+/// `[tank.generation]` as the library's settings (`Some(None)`: the paddle; `None` when
+/// invalid, the problems recorded).
+fn generation_settings(
+    g: &GenerationSection,
+    p: &mut Problems,
+) -> Option<Option<RelaxationGeneration>> {
+    match g.kind.as_deref().unwrap_or("paddle") {
+        "paddle" => {
+            for (key, present) in [
+                (
+                    "tank.generation.width_over_lambda",
+                    g.width_over_lambda.is_some(),
+                ),
+                ("tank.generation.rate", g.rate.is_some()),
+                ("tank.generation.vertical", g.vertical.is_some()),
+            ] {
+                p.unused(
+                    key,
+                    present,
+                    "by the paddle (tank.generation.kind = \"paddle\")",
+                );
+            }
+            Some(None)
+        }
+        "relaxation" => {
+            let d = RelaxationGeneration::default();
+            Some(Some(RelaxationGeneration {
+                width: g.width_over_lambda.unwrap_or(d.width),
+                rate: g.rate.unwrap_or(d.rate),
+                vertical: g.vertical.unwrap_or(d.vertical),
+            }))
+        }
+        o => {
+            choice(p, "tank.generation.kind", o, &["paddle", "relaxation"]);
+            None
+        }
+    }
 }
 
 /// `[tank.awas]` as the library's settings (`None` when disabled or invalid, the problems

@@ -1,0 +1,184 @@
+//! Relaxation zones in the tank (`tank::RelaxationGeneration`, `Absorber::Relaxation`,
+//! `solver::RelaxationZone`).
+//!
+//! Fast: a generating zone makes the target wave at its inner edge within a few periods while
+//! the paddle stays at rest; the tank refuses a zone where it cannot work. Slow tier
+//! (`cargo test --release -- --ignored`): the heights along the tank past a generating zone
+//! against the same tank's moving paddle, and an absorbing zone's reflection coefficient
+//! against the damping zone's (`examples/relaxation.rs`, which the slow tests run).
+//!
+//! Every run is deterministic; the margins are those of `tests/tank_waves.rs` for this tank
+//! (about twice the change the same run shows in f32, 1 % in height).
+
+#[path = "../examples/relaxation.rs"]
+#[allow(dead_code)]
+mod relaxation;
+
+use sphwave::integrator::Symplectic;
+use sphwave::kernel::WendlandC2;
+use sphwave::particles::ParticleKind;
+use sphwave::physics::{Artificial, Fourtakas};
+use sphwave::probe::GaugeRecorder;
+use sphwave::solver::Solver;
+use sphwave::tank::{AwasSettings, Drive, RelaxationGeneration, WaveTank, regular_report};
+use sphwave::wave::MotionSeries;
+
+fn tank() -> WaveTank<2> {
+    WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .depth(0.3)
+        .unwrap()
+        .dp(0.02)
+        .unwrap()
+        .coefsound(10.0)
+        .unwrap()
+        .damping(2.0, 3.0, 10.0)
+        .unwrap()
+}
+
+#[test]
+fn a_generating_zone_makes_the_target_wave_with_the_paddle_at_rest() {
+    let periods = 5.0;
+    let mut scene = tank()
+        .relaxation_generation(Some(RelaxationGeneration::default()))
+        .unwrap()
+        .gauges(&[0.5, 1.0])
+        .unwrap()
+        .duration(periods * 0.8 + 1.0)
+        .unwrap()
+        .build::<f64>()
+        .unwrap();
+    assert!(scene.signal.position().iter().all(|&x| x == 0.0));
+    assert_eq!(scene.relaxation.len(), 1);
+    let mut s: Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas> = scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .build()
+        .unwrap();
+    let paddle_face = |s: &Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>| {
+        let p = s.particles();
+        p.pos
+            .iter()
+            .zip(&p.kind)
+            .filter(|(_, k)| **k == ParticleKind::MovingBoundary)
+            .map(|(x, _)| x[0])
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let face_before = paddle_face(&s);
+    let mut rec = GaugeRecorder::<f64, 2>::new(0.02, scene.depth).unwrap();
+    for (i, g) in scene.gauges.iter().enumerate() {
+        rec.add_surface(format!("g{i}"), g.clone());
+    }
+    s.run_until(periods * 0.8, rec.interval(), |s| rec.sample(s))
+        .unwrap();
+    let cols: Vec<&[f64]> = (0..2).map(|i| rec.column(i).unwrap()).collect();
+    let rep = regular_report(
+        &scene.wave,
+        scene.height,
+        0.0,
+        &scene.gauge_x,
+        &cols,
+        rec.interval(),
+        0.0,
+        2.0,
+    )
+    .unwrap();
+    for r in &rep {
+        println!(
+            "x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad",
+            r.x_over_lambda, r.amp_ratio, r.phase_error
+        );
+    }
+    // The paddle never moved: its wall is the tank's left end.
+    assert_eq!(paddle_face(&s), face_before);
+    // Measured over periods 3-5: 1.0106 of the target at 0.5 L (the zone's centre), 1.0299 at
+    // 1 L (its inner edge), phase errors -0.002 and -0.001 rad; margins 0.02 in height and
+    // 0.06 rad in phase (twice this tank's f32 changes, tests/tank_waves.rs).
+    for (r, height) in rep.iter().zip([1.0106, 1.0299]) {
+        assert!(
+            (r.amp_ratio - height).abs() < 0.02,
+            "x/L {}: {:.4}",
+            r.x_over_lambda,
+            r.amp_ratio
+        );
+        assert!(r.phase_error.abs() < 0.06, "{:.4}", r.phase_error);
+    }
+}
+
+#[test]
+fn zones_are_refused_where_they_cannot_work() {
+    let on = Some(RelaxationGeneration::default());
+    let e = tank()
+        .relaxation_generation(on)
+        .unwrap()
+        .awas(Some(AwasSettings::new()))
+        .build::<f64>()
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("tank.awas"), "{e}");
+    let series = MotionSeries::new(vec![0.0, 1.0], vec![0.0, 0.0]).unwrap();
+    let e = tank()
+        .drive(Drive::Series(series))
+        .relaxation_generation(on)
+        .unwrap()
+        .build::<f64>()
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("tank.generation"), "{e}");
+    let bad = RelaxationGeneration {
+        width: 0.0,
+        ..RelaxationGeneration::default()
+    };
+    let e = tank().relaxation_generation(Some(bad)).err().unwrap();
+    assert!(
+        e.to_string().contains("tank.generation.width_over_lambda"),
+        "{e}"
+    );
+    let bad = RelaxationGeneration {
+        rate: -1.0,
+        ..RelaxationGeneration::default()
+    };
+    let e = tank().relaxation_generation(Some(bad)).err().unwrap();
+    assert!(e.to_string().contains("tank.generation.rate"), "{e}");
+}
+
+#[test]
+#[ignore = "slow: two 12-period tank runs, about 2 min"]
+fn heights_past_a_generating_zone_against_the_moving_paddle() {
+    let (zone, paddle) = relaxation::generation(0.02, 1000.0, false).unwrap();
+    println!("zone {zone:?}\npaddle {paddle:?}");
+    // Measured at 1, 1.5, 2, 2.25, 2.5 wavelengths (the zone ends at 1), last 4 of 12
+    // periods: zone 1.0205 / 0.9448 / 0.8803 / 0.8615 / 0.8490, paddle 0.8705 / 0.8291 /
+    // 0.7851 / 0.7675 / 0.7545. Margin 0.02 (twice the f32 change of this tank).
+    for (got, want) in zone.iter().zip([1.0205, 0.9448, 0.8803, 0.8615, 0.8490]) {
+        assert!((got - want).abs() < 0.02, "zone {zone:?}");
+    }
+    for (got, want) in paddle.iter().zip([0.8705, 0.8291, 0.7851, 0.7675, 0.7545]) {
+        assert!((got - want).abs() < 0.02, "paddle {paddle:?}");
+    }
+    // The zone's wave stands at least 0.08 above the paddle's at every gauge (measured
+    // 0.094-0.150): the zone delivers the target where the paddle loses height in its near
+    // field; past it both lose the same 6-7 % per half wavelength, the tank's propagation
+    // decay (docs/wave_decay.md).
+    for (z, p) in zone.iter().zip(&paddle) {
+        assert!(z - p > 0.08, "zone {zone:?} paddle {paddle:?}");
+    }
+}
+
+#[test]
+#[ignore = "slow: two 8-period tank runs, about 1 min"]
+fn an_absorbing_zone_reflects_as_little_as_the_damping_zone() {
+    let (relax, damping) = relaxation::absorption(
+        0.02,
+        sphwave::solver::RelaxationZone::DEFAULT_ABSORBING_RATE,
+    )
+    .unwrap();
+    println!("Kr: relaxation {relax:.4}, damping {damping:.4}");
+    // Measured 0.0088 (relaxation zone, Jacobsen's weight, 10 /s) and 0.0153 (damping zone,
+    // beta 10 /s), the same zone from 2 to 3 wavelengths; bounds 0.0088 + 0.007 and
+    // 0.0153 + 0.007 (the margin of tests/tank_waves.rs for this coefficient).
+    assert!(relax < 0.0088 + 0.007, "{relax}");
+    assert!(damping < 0.0153 + 0.007, "{damping}");
+}
