@@ -3,9 +3,10 @@
 //!
 //! Fast: a generating zone makes the target wave at its inner edge within a few periods while
 //! the paddle stays at rest; the tank refuses a zone where it cannot work. Slow tier
-//! (`cargo test --release -- --ignored`): the heights along the tank past a generating zone
-//! against the same tank's moving paddle, and an absorbing zone's reflection coefficient
-//! against the damping zone's (`examples/relaxation.rs`, which the slow tests run).
+//! (`cargo test --release -- --ignored`): the heights along the tank past a generating zone,
+//! for a regular wave and a JONSWAP sea, against the same tank's moving paddle, and an
+//! absorbing zone's reflection coefficient against the damping zone's
+//! (`examples/relaxation.rs`, which the slow tests run).
 //!
 //! Every run is deterministic; the margins are those of `tests/tank_waves.rs` for this tank
 //! (about twice the change the same run shows in f32, 1 % in height).
@@ -181,4 +182,21 @@ fn an_absorbing_zone_reflects_as_little_as_the_damping_zone() {
     // 0.0153 + 0.007 (the margin of tests/tank_waves.rs for this coefficient).
     assert!(relax < 0.0088 + 0.007, "{relax}");
     assert!(damping < 0.0153 + 0.007, "{damping}");
+}
+
+#[test]
+#[ignore = "slow: two 16-period tank runs of a JONSWAP sea, about 3 min"]
+fn a_sea_past_a_generating_zone_against_the_moving_paddle() {
+    let zone = relaxation::sea(0.02, true).unwrap();
+    let paddle = relaxation::sea(0.02, false).unwrap();
+    println!("zone {zone:?}\npaddle {paddle:?}");
+    // Root band energy (0.9-1.7 Hz) over the target linear sea's, 8-16 peak periods, at 1,
+    // 1.5, 2, 2.25, 2.5 wavelengths: zone 1.0324 / 0.9630 / 0.9006 / 0.8567 / 0.8274, paddle
+    // 0.8599 / 0.8285 / 0.7784 / 0.7365 / 0.7022. Margin 0.02, as for the regular wave.
+    for (got, want) in zone.iter().zip([1.0324, 0.9630, 0.9006, 0.8567, 0.8274]) {
+        assert!((got - want).abs() < 0.02, "zone {zone:?}");
+    }
+    for (got, want) in paddle.iter().zip([0.8599, 0.8285, 0.7784, 0.7365, 0.7022]) {
+        assert!((got - want).abs() < 0.02, "paddle {paddle:?}");
+    }
 }
