@@ -59,8 +59,8 @@ pub struct TankScene<T: Real, const D: usize> {
     /// The free-surface gauges, kernel-sum threshold [`WaveTank::gauge_threshold`]: 0.5 by
     /// default in both dimensions, not DualSPHysics's 0.4 in 2D, because for a flat surface the
     /// kernel sum of a half-space is exactly 1/2 at the surface (by the kernel's symmetry), so
-    /// 0.5 reads still water without bias (`tests/tank_regular.rs` measures it), while 0.4
-    /// reads 0.19-0.25 dp high (`tests/probe_surface_gauge.rs`).
+    /// 0.5 reads still water without bias (`tests/suite/tank_regular.rs` measures it), while 0.4
+    /// reads 0.19-0.25 dp high (`tests/suite/probe_surface_gauge.rs`).
     pub gauges: Vec<SurfaceGauge<D>>,
     /// x of the end wall (m).
     pub length: f64,

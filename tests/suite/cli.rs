@@ -5,11 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-mod common;
-use common::{BIN, ROOT, default_case, set, sphwave, stderr, write_case};
+use crate::common::{BIN, ROOT, default_case, set, sphwave, stderr, write_case};
 
 fn tmp(name: &str) -> PathBuf {
-    common::tmp_path("cli", name)
+    crate::common::tmp_path("cli", name)
 }
 
 /// Runs `sphwave run CASE --out OUT` on a bad case: exit code 2, every `needles` in stderr,
@@ -1003,7 +1002,7 @@ fn a_run_with_relaxation_zones_makes_the_wave_at_the_zone_edge() {
     let g = &v["gauges"][0];
     println!("{g}");
     // Measured 1.0201 of the target at 1 wavelength (the zone's edge), phase error
-    // -0.022 rad; margins 0.02 and 0.06 rad (tests/tank_relaxation.rs).
+    // -0.022 rad; margins 0.02 and 0.06 rad (tests/suite/tank_relaxation.rs).
     let a = g["amp_ratio"].as_f64().unwrap();
     assert!((a - 1.0201).abs() < 0.02, "{g}");
     let ph = g["phase_error_rad"].as_f64().unwrap();

@@ -6,11 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-use common::{ROOT, sphwave, stderr, write_case};
+use crate::common::{ROOT, sphwave, stderr, write_case};
 
 fn tmp(name: &str) -> PathBuf {
-    common::tmp_path("precision", name)
+    crate::common::tmp_path("precision", name)
 }
 
 /// The default case with `precision = value` in `[numerics]` (replacing the line if there is

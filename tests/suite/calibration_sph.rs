@@ -7,7 +7,7 @@
 //!   components fall over the first three iterations.
 //!
 //! Both are in the slow tier (`cargo test --release -- --ignored`); the fast tier runs the SPH
-//! flume through `sphwave calibrate` in `tests/cli.rs` and `tests/cli_precision.rs`.
+//! flume through `sphwave calibrate` in `tests/suite/cli.rs` and `tests/suite/cli_precision.rs`.
 
 use sphwave::calibration::{
     CalibrationError, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,

@@ -8,8 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-mod common;
-use common::{BIN, ROOT, set, sphwave, stderr};
+use crate::common::{BIN, ROOT, set, sphwave, stderr};
 
 /// The columns of `study.csv` that are the runs' timings: they differ between two runs.
 const TIMING: &[&str] = &["wall_s", "particle_steps_per_s"];
@@ -21,7 +20,7 @@ const VARY: [&str; 4] = ["--vary", "coefh=1.2,1.3", "--vary", "cfl=0.2,0.25"];
 const END: &str = "1.5";
 
 fn tmp(name: &str) -> PathBuf {
-    let d = common::tmp_path("sched", name);
+    let d = crate::common::tmp_path("sched", name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -7,7 +7,7 @@
 //! wavelengths, as measured with a margin (stated at the assertions). At dp = 0.025 m (21
 //! particles per wavelength, 6 across the depth) the height was 0.76 of the target.
 //!
-//! `cargo test --release --test tank_3d -- --ignored --nocapture`.
+//! `cargo test --release --test suite tank_3d -- --ignored --nocapture`.
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;

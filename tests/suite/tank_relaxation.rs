@@ -8,10 +8,10 @@
 //! absorbing zone's reflection coefficient against the damping zone's
 //! (`examples/relaxation.rs`, which the slow tests run).
 //!
-//! Every run is deterministic; the margins are those of `tests/tank_waves.rs` for this tank
+//! Every run is deterministic; the margins are those of `tests/suite/tank_waves.rs` for this tank
 //! (about twice the change the same run shows in f32, 1 % in height).
 
-#[path = "../examples/relaxation.rs"]
+#[path = "../../examples/relaxation.rs"]
 #[allow(dead_code)]
 mod relaxation;
 
@@ -96,7 +96,7 @@ fn a_generating_zone_makes_the_target_wave_with_the_paddle_at_rest() {
     assert_eq!(paddle_face(&s), face_before);
     // Measured over periods 3-5: 1.0106 of the target at 0.5 L (the zone's centre), 1.0299 at
     // 1 L (its inner edge), phase errors -0.002 and -0.001 rad; margins 0.02 in height and
-    // 0.06 rad in phase (twice this tank's f32 changes, tests/tank_waves.rs).
+    // 0.06 rad in phase (twice this tank's f32 changes, tests/suite/tank_waves.rs).
     for (r, height) in rep.iter().zip([1.0106, 1.0299]) {
         assert!(
             (r.amp_ratio - height).abs() < 0.02,
@@ -179,7 +179,7 @@ fn an_absorbing_zone_reflects_as_little_as_the_damping_zone() {
     println!("Kr: relaxation {relax:.4}, damping {damping:.4}");
     // Measured 0.0088 (relaxation zone, Jacobsen's weight, 10 /s) and 0.0153 (damping zone,
     // beta 10 /s), the same zone from 2 to 3 wavelengths; bounds 0.0088 + 0.007 and
-    // 0.0153 + 0.007 (the margin of tests/tank_waves.rs for this coefficient).
+    // 0.0153 + 0.007 (the margin of tests/suite/tank_waves.rs for this coefficient).
     assert!(relax < 0.0088 + 0.007, "{relax}");
     assert!(damping < 0.0153 + 0.007, "{damping}");
 }

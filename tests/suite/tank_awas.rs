@@ -6,7 +6,7 @@
 //! by a reflecting wall, with and without absorption (`examples/absorption.rs`, which the
 //! slow test runs).
 
-#[path = "../examples/absorption.rs"]
+#[path = "../../examples/absorption.rs"]
 #[allow(dead_code)]
 mod absorption;
 

@@ -10,7 +10,7 @@
 //! level do not meet their targets today (printed, and asserted only as regression bounds
 //! around today's values).
 //!
-//! `cargo test --release --test tank_soak -- --ignored --nocapture` (10^5 steps, 42.8 s of
+//! `cargo test --release --test suite tank_soak -- --ignored --nocapture` (10^5 steps, 42.8 s of
 //! simulated time: about 4 min of CPU, 2 min on two idle cores).
 
 use sphwave::integrator::Symplectic;

@@ -11,11 +11,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 
-mod common;
-use common::{BIN, ROOT, sphwave, stderr};
+use crate::common::{BIN, ROOT, sphwave, stderr};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = common::tmp_path("ckpt", name);
+    let d = crate::common::tmp_path("ckpt", name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }

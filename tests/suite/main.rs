@@ -1,0 +1,49 @@
+//! The integration tests, one crate (each module was a crate of its own: one link and one
+//! monomorphisation of the solver per module made the release build of the tests several
+//! minutes longer).
+
+mod calibration_sph;
+mod calibration_surrogate;
+mod cli;
+mod cli_bad_input;
+mod cli_checkpoint;
+mod cli_precision;
+mod cli_scheduler;
+mod common;
+mod discrete_consistency;
+mod flow_poiseuille;
+mod flow_taylor_green;
+mod kernel_moments;
+mod kernel_properties;
+mod neighbour_list;
+mod neighbour_search;
+mod operator_convergence;
+mod probe_gauge_airy;
+mod probe_surface_gauge;
+mod solver_checkpoint;
+mod solver_config_errors;
+mod solver_conservation;
+mod solver_dam_break;
+mod solver_damping;
+mod solver_hydrostatic;
+mod solver_mdbc;
+mod solver_moving_boundary;
+mod solver_pressure_gradient;
+mod solver_shifting;
+mod solver_simd_paths;
+mod spectral_analysis;
+mod tank_3d;
+mod tank_awas;
+mod tank_geometry;
+mod tank_mdbc_noslip;
+mod tank_relaxation;
+mod tank_shifting;
+mod tank_size;
+mod tank_soak;
+mod tank_waves;
+mod wave_dispersion;
+mod wave_paddle;
+mod wave_spectrum;
+mod wave_stokes;
+mod wave_synthesis;
+mod wave_transfer;
