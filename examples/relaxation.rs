@@ -29,7 +29,6 @@ use sphwave::probe::GaugeRecorder;
 use sphwave::solver::{RelaxationZone, Solver};
 use sphwave::tank::{
     Absorber, HarmonicReport, RelaxationGeneration, TankScene, WaveTank, reflection_least_squares,
-    regular_report,
 };
 
 /// Gauges of the generation runs (wavelengths from the paddle; the zone ends at 1).
@@ -59,24 +58,9 @@ fn run(
         .viscosity(Artificial::new(0.01, 1.0)?)
         .diffusion(Fourtakas::new(0.1)?)
         .build()?;
-    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth)?;
-    for (x, g) in scene.gauge_x.iter().zip(&scene.gauges) {
-        rec.add_surface(format!("eta_x{x:.3}"), g.clone());
-    }
-    solver.run_until(periods * period, rec.interval(), |s| rec.sample(s))?;
-    let cols: Vec<&[f64]> = (0..scene.gauges.len())
-        .map(|i| rec.column(i).unwrap_or(&[]))
-        .collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        scene.paddle.x_target(),
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        analysed,
-    )?;
+    let rep = scene
+        .run_regular(&mut solver, periods, analysed, 40.0)?
+        .report;
     Ok((scene, rep))
 }
 

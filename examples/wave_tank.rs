@@ -13,9 +13,8 @@
 
 use sphwave::kernel::WendlandC2;
 use sphwave::physics::{Artificial, Fourtakas, Laminar, Viscosity};
-use sphwave::probe::GaugeRecorder;
 use sphwave::solver::{BoundaryMethod, Solver};
-use sphwave::tank::{TankScene, WaveTank, reflection_least_squares, regular_report};
+use sphwave::tank::{TankScene, WaveTank, reflection_least_squares};
 
 fn arg(args: &[String], name: &str, default: f64) -> f64 {
     args.iter()
@@ -32,7 +31,6 @@ fn run<V: Viscosity + Default>(
     periods: f64,
     csv: Option<&str>,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let period = scene.wave.period();
     let mut b = scene
         .solver_builder::<WendlandC2, V, _, Fourtakas>()?
         .viscosity(visc)
@@ -44,12 +42,8 @@ fn run<V: Viscosity + Default>(
         b = b.boundary(BoundaryMethod::Mdbc(sphwave::solver::Slip::WallVelocity));
     }
     let mut s: Solver<2, WendlandC2, V> = b.build()?;
-    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth)?;
-    for (x, g) in scene.gauge_x.iter().zip(&scene.gauges) {
-        rec.add_surface(format!("eta_x{x:.3}"), g.clone());
-    }
     let n = s.particles().len();
-    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))?;
+    let run = scene.run_regular(&mut s, periods, 3.0, 40.0)?;
     let st = s.stats();
     println!(
         "# particles={n} steps={} wall_s={:.1} particle_steps_per_s={:.3e} lambda={:.3} kh={:.3} H/dp={:.1}",
@@ -61,21 +55,10 @@ fn run<V: Viscosity + Default>(
         scene.height / scene.dp
     );
     if let Some(path) = csv {
-        rec.write_csv(std::io::BufWriter::new(std::fs::File::create(path)?))?;
+        run.recorder
+            .write_csv(std::io::BufWriter::new(std::fs::File::create(path)?))?;
     }
-    let cols: Vec<&[f64]> = (0..scene.gauges.len())
-        .map(|i| rec.column(i).unwrap_or(&[]))
-        .collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        scene.paddle.x_target(),
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        3.0,
-    )?;
+    let rep = run.report;
     println!("x_over_lambda,amp_ratio,phase_err_rad,second_ratio,mean_m");
     for r in &rep {
         println!(

@@ -29,6 +29,7 @@ mod config;
 mod flume;
 mod geometry;
 mod relaxation;
+mod run;
 mod scene;
 
 pub use analysis::{
@@ -38,4 +39,5 @@ pub use awas::{AwasGain, AwasSettings};
 pub use config::{Absorber, DEFAULT_GAUGES, Drive, Sides, WaveTank};
 pub use flume::SphFlume;
 pub use relaxation::RelaxationGeneration;
+pub use run::RegularRun;
 pub use scene::{TankScene, TankSize};

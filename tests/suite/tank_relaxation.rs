@@ -19,9 +19,8 @@ use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
 use sphwave::particles::ParticleKind;
 use sphwave::physics::{Artificial, Fourtakas};
-use sphwave::probe::GaugeRecorder;
 use sphwave::solver::Solver;
-use sphwave::tank::{AwasSettings, Drive, RelaxationGeneration, WaveTank, regular_report};
+use sphwave::tank::{AwasSettings, Drive, RelaxationGeneration, WaveTank};
 use sphwave::wave::MotionSeries;
 
 fn tank() -> WaveTank<2> {
@@ -68,24 +67,11 @@ fn a_generating_zone_makes_the_target_wave_with_the_paddle_at_rest() {
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let face_before = paddle_face(&s);
-    let mut rec = GaugeRecorder::<f64, 2>::new(0.02, scene.depth).unwrap();
-    for (i, g) in scene.gauges.iter().enumerate() {
-        rec.add_surface(format!("g{i}"), g.clone());
-    }
-    s.run_until(periods * 0.8, rec.interval(), |s| rec.sample(s))
-        .unwrap();
-    let cols: Vec<&[f64]> = (0..2).map(|i| rec.column(i).unwrap()).collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        0.0,
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        2.0,
-    )
-    .unwrap();
+    // 40 samples a period (0.02 s), the last 2 of 5 periods analysed.
+    let rep = scene
+        .run_regular(&mut s, periods, 2.0, 40.0)
+        .unwrap()
+        .report;
     for r in &rep {
         println!(
             "x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad",

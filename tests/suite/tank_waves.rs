@@ -23,11 +23,8 @@
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
 use sphwave::physics::{Fourtakas, Laminar};
-use sphwave::probe::GaugeRecorder;
 use sphwave::solver::Solver;
-use sphwave::tank::{
-    Drive, HarmonicReport, TankScene, WaveTank, reflection_least_squares, regular_report,
-};
+use sphwave::tank::{Drive, HarmonicReport, TankScene, WaveTank, reflection_least_squares};
 use sphwave::wave::{MotionSeries, PaddleConfig, PaddleKind, PaddleOrder};
 
 type Tank2 = Solver<2, WendlandC2, Laminar, Symplectic, Fourtakas>;
@@ -68,12 +65,10 @@ fn run(tank: WaveTank<2>, periods: f64) -> (TankScene<f64, 2>, Vec<HarmonicRepor
         .build()
         .unwrap();
     let mut s = solver(&mut scene);
-    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth).unwrap();
-    for (i, g) in scene.gauges.iter().enumerate() {
-        rec.add_surface(format!("g{i}"), g.clone());
-    }
-    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))
-        .unwrap();
+    let rep = scene
+        .run_regular(&mut s, periods, 3.0, 40.0)
+        .unwrap()
+        .report;
     let st = s.stats();
     println!(
         "particles {} steps {} wall {:.1} s, {:.3e} particle-steps/s",
@@ -82,20 +77,6 @@ fn run(tank: WaveTank<2>, periods: f64) -> (TankScene<f64, 2>, Vec<HarmonicRepor
         st.wall_s,
         st.particle_steps_per_s()
     );
-    let cols: Vec<&[f64]> = (0..scene.gauges.len())
-        .map(|i| rec.column(i).unwrap())
-        .collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        scene.paddle.x_target(),
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        3.0,
-    )
-    .unwrap();
     for r in &rep {
         println!(
             "x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad, second harmonic / Stokes-2 {:.2}",
