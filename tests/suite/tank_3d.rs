@@ -12,9 +12,8 @@
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
 use sphwave::physics::{Fourtakas, Laminar};
-use sphwave::probe::GaugeRecorder;
 use sphwave::solver::Solver;
-use sphwave::tank::{Sides, WaveTank, regular_report};
+use sphwave::tank::{Sides, WaveTank};
 
 #[test]
 #[ignore = "slow: 8 periods of a 3D flume, about 3 min on 2 cores"]
@@ -48,12 +47,10 @@ fn narrow_3d_flume_first_harmonic_height_and_phase() {
         .diffusion(Fourtakas::new(0.1).unwrap())
         .build()
         .unwrap();
-    let mut rec = GaugeRecorder::<f32, 3>::new(period / 40.0, scene.depth).unwrap();
-    for (i, g) in scene.gauges.iter().enumerate() {
-        rec.add_surface(format!("g{i}"), g.clone());
-    }
-    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))
-        .unwrap();
+    let rep = scene
+        .run_regular(&mut s, periods, 3.0, 40.0)
+        .unwrap()
+        .report;
     let st = s.stats();
     println!(
         "3D flume: {} particles, {} steps, {:.1} s, {:.3e} particle-steps/s, lambda {:.3} m",
@@ -63,18 +60,6 @@ fn narrow_3d_flume_first_harmonic_height_and_phase() {
         st.particle_steps_per_s(),
         scene.wave.wavelength()
     );
-    let cols: Vec<&[f64]> = (0..2).map(|i| rec.column(i).unwrap()).collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        0.0,
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        3.0,
-    )
-    .unwrap();
     for r in &rep {
         println!(
             "x/L {:.2}: amplitude ratio {:.4}, phase error {:+.3} rad",
