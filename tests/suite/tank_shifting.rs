@@ -19,9 +19,8 @@
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::{KernelContext, WendlandC2};
 use sphwave::physics::{Artificial, Fourtakas};
-use sphwave::probe::GaugeRecorder;
 use sphwave::solver::{Shifting, Solver, SurfaceTreatment};
-use sphwave::tank::{HarmonicReport, WaveTank, regular_report};
+use sphwave::tank::{HarmonicReport, WaveTank};
 
 type Tank2 = Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>;
 
@@ -70,26 +69,10 @@ fn run(shifting: Option<SurfaceTreatment>) -> Outcome {
         b = b.shifting(scene.shifting().unwrap().with_surface(t));
     }
     let mut s: Tank2 = b.build().unwrap();
-    let mut rec = GaugeRecorder::<f64, 2>::new(period / 40.0, scene.depth).unwrap();
-    for (i, g) in scene.gauges.iter().enumerate() {
-        rec.add_surface(format!("g{i}"), g.clone());
-    }
-    s.run_until(periods * period, rec.interval(), |s| rec.sample(s))
-        .unwrap();
-    let cols: Vec<&[f64]> = (0..scene.gauges.len())
-        .map(|i| rec.column(i).unwrap())
-        .collect();
-    let rep = regular_report(
-        &scene.wave,
-        scene.height,
-        scene.paddle.x_target(),
-        &scene.gauge_x,
-        &cols,
-        rec.interval(),
-        0.0,
-        3.0,
-    )
-    .unwrap();
+    let rep = scene
+        .run_regular(&mut s, periods, 3.0, 40.0)
+        .unwrap()
+        .report;
     // Disorder of the interior fluid, by brute force over all particles.
     let p = s.particles();
     let h = scene.h;
