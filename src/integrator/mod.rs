@@ -53,13 +53,25 @@ pub struct StepView<'a, T: Real, const D: usize> {
     pub rho0: T,
 }
 
+/// Which rates evaluation of a step an integrator asks for (see [`Stepper::compute_rates`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Evaluation {
+    /// The first evaluation of a step, at the state the step starts from.
+    StepStart,
+    /// A later evaluation within the same step (the Symplectic corrector's).
+    WithinStep,
+}
+
 /// What the solver offers an integrator.
 pub trait Stepper<T: Real, const D: usize> {
     /// Computes pressures, accelerations and density rates at the current state. Where some
     /// particle has moved more than half the neighbour skin since the last neighbour build,
     /// the particles are first re-sorted by cell (every per-particle array, the saved state
     /// included, is permuted alike: indices taken before the call are invalid after it).
-    fn compute_rates(&mut self) -> Result<(), SimulationError>;
+    /// `stage` tells the solver which evaluation of the step this is: the classic mDBC
+    /// extrapolation runs only at [`Evaluation::StepStart`] (DualSPHysics's
+    /// `MdbcBoundCorrection`), the boundary densities following continuity within the step.
+    fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError>;
     /// The variable time step (s) from the last rates, limited so the step does not pass
     /// `t_limit` (s).
     fn time_step(&self, t_limit: f64) -> f64;

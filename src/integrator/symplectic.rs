@@ -1,7 +1,7 @@
 //! Symplectic position-Verlet scheme in the DualSPHysics form (`JSphCpuSingle.cpp`,
 //! `ComputeSymplecticPre/Corr`; Nunziata 2025, eqs. 2.20-2.23; Leimkuhler & Reich 2004).
 
-use super::{Integrator, Stepper};
+use super::{Evaluation, Integrator, Stepper};
 use crate::error::SimulationError;
 use crate::particles::ParticleKind;
 use crate::real::Real;
@@ -24,7 +24,7 @@ impl Integrator for Symplectic {
         s: &mut S,
         t_limit: f64,
     ) -> Result<f64, SimulationError> {
-        s.compute_rates()?;
+        s.compute_rates(Evaluation::StepStart)?;
         let dt = s.time_step(t_limit);
         let t0 = s.time();
         let half = T::lit(0.5 * dt);
@@ -60,7 +60,7 @@ impl Integrator for Symplectic {
                 });
         }
         s.move_boundaries(t0 + 0.5 * dt);
-        s.compute_rates()?;
+        s.compute_rates(Evaluation::WithinStep)?;
         let tdt = T::lit(dt);
         {
             let v = s.view();

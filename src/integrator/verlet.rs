@@ -1,7 +1,7 @@
 //! Verlet scheme in the DualSPHysics form (`JSphCpu.cpp`, `ComputeVerlet`; Dominguez et al.
 //! 2022), after Verlet (1967).
 
-use super::{Integrator, Stepper};
+use super::{Evaluation, Integrator, Stepper};
 use crate::error::ConfigError;
 use crate::error::SimulationError;
 use crate::particles::ParticleKind;
@@ -50,7 +50,7 @@ impl Integrator for Verlet {
         s: &mut S,
         t_limit: f64,
     ) -> Result<f64, SimulationError> {
-        s.compute_rates()?;
+        s.compute_rates(Evaluation::StepStart)?;
         let dt = s.time_step(t_limit);
         let t0 = s.time();
         // The first step has no v^(n-1): it is an Euler step, as is every euler_every-th.

@@ -51,7 +51,7 @@ pub use stats::{PhaseTimes, RunStats};
 
 use crate::dim::Vector;
 use crate::integrator::Symplectic;
-use crate::integrator::{Integrator, StepView, Stepper};
+use crate::integrator::{Evaluation, Integrator, StepView, Stepper};
 use crate::kernel::{Kernel, KernelContext, WendlandC2};
 use crate::neighbours::{Axis, BoundaryNeighbours, CellList, NeighbourList};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
@@ -369,7 +369,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Computes pressures and rates at the current state without advancing (re-sorts and
     /// rebuilds the neighbour lists where the particles have moved more than half the skin).
     pub fn evaluate_rates(&mut self) -> Result<(), SimulationError> {
-        self.compute_rates()
+        self.compute_rates(Evaluation::StepStart)
     }
 
     /// Bytes held by the solver's per-particle state and work buffers: the particle arrays,
@@ -598,10 +598,17 @@ fn wrap_positions<T: Real, const D: usize>(pos: &mut [Vector<T, D>], dom: &[Axis
 impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
     Stepper<T, D> for Solver<D, K, V, I, F, T>
 {
-    fn compute_rates(&mut self) -> Result<(), SimulationError> {
+    fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError> {
         let t0 = Instant::now();
         self.wrap_periodic();
-        let mdbc = matches!(self.boundary, BoundaryMethod::Mdbc(_));
+        // The classic mDBC extrapolates once per step, at its start; the slip modes at every
+        // evaluation (DualSPHysics 5.4, `JSphCpuSingle::MdbcBoundCorrection`: `MdbcCorrector`
+        // is set for the slip modes only).
+        let mdbc = match self.boundary {
+            BoundaryMethod::Mdbc(Slip::WallVelocity) => stage == Evaluation::StepStart,
+            BoundaryMethod::Mdbc(_) => true,
+            BoundaryMethod::Dbc => false,
+        };
         if mdbc {
             boundary::ghost_positions(&self.particles, &self.domain, &mut self.ghost_pos);
         }
@@ -629,7 +636,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             },
         );
         let t2 = Instant::now();
-        if let BoundaryMethod::Mdbc(slip) = self.boundary {
+        if let (BoundaryMethod::Mdbc(slip), true) = (self.boundary, mdbc) {
             let (motions, p, t) = (&self.motions, &self.particles, self.motion_time);
             let wall_acc = |b: usize| -> [f64; D] {
                 match motions.get(p.motion[b] as usize) {
@@ -704,7 +711,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &p.kind,
             &interaction::Derived {
                 rec: &self.rec,
-                boundary_continuity: self.boundary == BoundaryMethod::Dbc,
+                boundary_continuity: self.boundary.boundary_continuity(),
                 visc_vel: if self.boundary.extrapolates_velocity() {
                     Some(&self.vel_int)
                 } else {
