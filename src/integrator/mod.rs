@@ -70,7 +70,7 @@ pub trait Stepper<T: Real, const D: usize> {
     /// included, is permuted alike: indices taken before the call are invalid after it).
     /// `stage` tells the solver which evaluation of the step this is: the classic mDBC
     /// extrapolation runs only at [`Evaluation::StepStart`] (DualSPHysics's
-    /// `MdbcBoundCorrection`), the boundary densities following continuity within the step.
+    /// `MdbcBoundCorrection`), the wall densities kept within the step.
     fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError>;
     /// The variable time step (s) from the last rates, limited so the step does not pass
     /// `t_limit` (s).

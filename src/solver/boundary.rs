@@ -68,16 +68,6 @@ impl BoundaryMethod {
     pub(crate) fn extrapolates_velocity(self) -> bool {
         matches!(self, BoundaryMethod::Mdbc(Slip::NoSlip | Slip::FreeSlip))
     }
-    /// True where boundary particles take the continuity equation from their fluid
-    /// neighbours: DBC, and the classic mDBC between its once-per-step extrapolations
-    /// (DualSPHysics 5.4, `JSphCpu::InteractionForcesBound` and the boundary update of
-    /// `ComputeSymplecticPre/Corr`); the slip modes extrapolate at every evaluation instead.
-    pub(crate) fn boundary_continuity(self) -> bool {
-        matches!(
-            self,
-            BoundaryMethod::Dbc | BoundaryMethod::Mdbc(Slip::WallVelocity)
-        )
-    }
 }
 
 /// Below this `|det A|` the first-order mDBC correction falls back to the Shepard value
@@ -195,9 +185,11 @@ pub(crate) struct MdbcOut<'a, T: Real, const D: usize> {
 /// DualSPHysics `InteractionMdbcCorrectionT2`): `rho_b = rho_g + grad rho_g . (x_b - x_g)`
 /// from the first-order system, the Shepard value where `|det A| <`
 /// [`MDBC_DETERMINANT_LIMIT`], clamped to `rho >= rho0`, left as it is with no fluid
-/// neighbour. The solver runs it once per step, at the step's first rates evaluation; within
-/// the step the boundary densities follow the continuity equation from there, as under DBC
-/// (DualSPHysics 5.4: `MdbcCorrector` off for this mode).
+/// neighbour. The solver runs it once per step, at the step's first rates evaluation, as
+/// DualSPHysics 5.4 does for this mode (`MdbcCorrector` off); within the step the boundary
+/// particles keep the extrapolated density. (DualSPHysics also integrates their continuity
+/// equation within the step, which changes the corrector's wall density by `dt/2 Drho`; under
+/// mDBC the boundary particles here carry no neighbour list, so they keep the value.)
 ///
 /// [`Slip::NoSlip`] and [`Slip::FreeSlip`] follow DualSPHysics 5.4's mDBC for slip modes
 /// (`JSphCpu_mdbc.cpp`, `InteractionMdbc2CorrectionT2`):

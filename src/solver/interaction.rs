@@ -18,10 +18,8 @@
 //! - the time-step term `max_b v_ab . r_ab / (r_ab^2 + eta^2)` (Monaghan & Kos 1999).
 //!
 //! A boundary particle `a` (DBC, Crespo et al. 2007, CMC 5) takes only the continuity term,
-//! from fluid neighbours; boundary-boundary pairs contribute nothing. The classic mDBC keeps
-//! this continuity term between its once-per-step extrapolations; under its no-slip and
-//! free-slip modes boundary particles are skipped (their density comes from
-//! `solver/boundary.rs` at every evaluation). A boundary
+//! from fluid neighbours; boundary-boundary pairs contribute nothing. Under mDBC boundary
+//! particles are skipped (their density comes from `solver/boundary.rs`). A boundary
 //! neighbour shows the fluid its wall velocity in continuity; under the no-slip and free-slip
 //! mDBC modes the viscous term (and the time-step term) sees instead the tangential velocity
 //! that `solver/boundary.rs` extrapolated for it, handed in as a separate array

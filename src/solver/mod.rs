@@ -711,7 +711,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             &p.kind,
             &interaction::Derived {
                 rec: &self.rec,
-                boundary_continuity: self.boundary.boundary_continuity(),
+                boundary_continuity: self.boundary == BoundaryMethod::Dbc,
                 visc_vel: if self.boundary.extrapolates_velocity() {
                     Some(&self.vel_int)
                 } else {
