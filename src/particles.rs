@@ -33,8 +33,9 @@ impl ParticleKind {
 }
 
 /// The particle set: positions (m), velocities (m/s), densities (kg/m^3), pressures (Pa),
-/// masses (kg), kinds, original ids, the motion index of moving boundary particles and their
-/// reference positions, and the integrator's saved state.
+/// masses (kg), kinds, original ids, the motion index of moving boundary particles, their
+/// reference positions and the mDBC normals (the integrator's state is its own:
+/// [`crate::integrator::IntegratorState`]).
 #[derive(Debug, Clone)]
 pub struct Particles<T: Real, const D: usize> {
     /// Positions (m).
@@ -55,12 +56,6 @@ pub struct Particles<T: Real, const D: usize> {
     pub motion: Vec<u32>,
     /// Reference (initial) position of each particle, used by prescribed motions (m).
     pub pos_ref: Vec<Vector<T, D>>,
-    /// Integrator state: saved positions (m).
-    pub pos_saved: Vec<Vector<T, D>>,
-    /// Integrator state: saved velocities (m/s).
-    pub vel_saved: Vec<Vector<T, D>>,
-    /// Integrator state: saved densities (kg/m^3).
-    pub rho_saved: Vec<T>,
     /// mDBC boundary normal (m): the vector from a boundary particle to its ghost node, i.e.
     /// twice the vector to the nearest point of the boundary interface (English et al. 2022,
     /// Comput. Part. Mech. 9; DualSPHysics `boundnormal`). Zero for fluid particles and for
@@ -127,9 +122,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
             id: Vec::new(),
             motion: Vec::new(),
             pos_ref: Vec::new(),
-            pos_saved: Vec::new(),
-            vel_saved: Vec::new(),
-            rho_saved: Vec::new(),
             normal: Vec::new(),
             normal_ref: Vec::new(),
         }
@@ -163,9 +155,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
         self.kind.push(kind);
         self.motion.push(u32::MAX);
         self.pos_ref.push(pos);
-        self.pos_saved.push(pos);
-        self.vel_saved.push(vel);
-        self.rho_saved.push(rho);
         self.normal.push(Vector::<T, D>::zeros());
         self.normal_ref.push(Vector::<T, D>::zeros());
     }
@@ -180,17 +169,29 @@ impl<T: Real, const D: usize> Particles<T, D> {
         gather(&mut self.pos, &mut s.vec, order);
         gather(&mut self.vel, &mut s.vec, order);
         gather(&mut self.pos_ref, &mut s.vec, order);
-        gather(&mut self.pos_saved, &mut s.vec, order);
-        gather(&mut self.vel_saved, &mut s.vec, order);
         gather(&mut self.normal, &mut s.vec, order);
         gather(&mut self.normal_ref, &mut s.vec, order);
         gather(&mut self.rho, &mut s.scalar, order);
         gather(&mut self.press, &mut s.scalar, order);
         gather(&mut self.mass, &mut s.scalar, order);
-        gather(&mut self.rho_saved, &mut s.scalar, order);
         gather(&mut self.kind, &mut s.kind, order);
         gather(&mut self.id, &mut s.index, order);
         gather(&mut self.motion, &mut s.index, order);
+    }
+
+    /// Reorders one more per-particle array of vectors like [`Particles::permute`] (new index
+    /// `k` holds old entry `order[k]`), through the same scratch buffers.
+    pub fn permute_vectors(
+        v: &mut Vec<Vector<T, D>>,
+        order: &[usize],
+        s: &mut PermuteScratch<T, D>,
+    ) {
+        gather(v, &mut s.vec, order);
+    }
+
+    /// Reorders one more per-particle array of scalars like [`Particles::permute`].
+    pub fn permute_scalars(v: &mut Vec<T>, order: &[usize], s: &mut PermuteScratch<T, D>) {
+        gather(v, &mut s.scalar, order);
     }
 
     /// Total mass (kg), summed in index order.

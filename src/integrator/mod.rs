@@ -4,12 +4,12 @@
 mod symplectic;
 mod verlet;
 
-pub use symplectic::Symplectic;
-pub use verlet::Verlet;
+pub use symplectic::{Symplectic, SymplecticState};
+pub use verlet::{Verlet, VerletState};
 
 use crate::dim::Vector;
 use crate::error::SimulationError;
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use crate::real::Real;
 
 /// The CFL number of the time step when none is given (Nunziata 2025, Table 4.2).
@@ -27,20 +27,52 @@ pub fn check_cfl(cfl: f64) -> Result<f64, crate::ConfigError> {
     }
 }
 
+/// One per-particle array of an integrator's state (see [`IntegratorState::arrays`]).
+#[derive(Debug)]
+pub enum StateArray<'a, T: Real, const D: usize> {
+    /// One vector per particle.
+    Vectors(&'a Vec<Vector<T, D>>),
+    /// One scalar per particle.
+    Scalars(&'a Vec<T>),
+}
+
+/// One per-particle array of an integrator's state, mutable (see
+/// [`IntegratorState::arrays_mut`]).
+#[derive(Debug)]
+pub enum StateArrayMut<'a, T: Real, const D: usize> {
+    /// One vector per particle.
+    Vectors(&'a mut Vec<Vector<T, D>>),
+    /// One scalar per particle.
+    Scalars(&'a mut Vec<T>),
+}
+
+/// The per-particle state a scheme carries from one stage or step to the next (saved
+/// positions, velocities, densities). The solver owns it beside the particles: it re-sorts
+/// its arrays with the particles, counts them in [`crate::solver::Solver::memory_bytes`] and
+/// writes them into checkpoints, all through [`IntegratorState::arrays`] and
+/// [`IntegratorState::arrays_mut`], so a new scheme is one file with its state type.
+pub trait IntegratorState<T: Real, const D: usize>:
+    Default + Clone + Send + Sync + std::fmt::Debug + 'static
+{
+    /// Sizes the state for the particles `p` when the solver is built (every array gets `n`
+    /// entries, from `p`'s current values where the scheme saves those).
+    fn init(&mut self, p: &Particles<T, D>);
+    /// Visits every array, in a fixed order (the order of the checkpoint format).
+    fn arrays(&self, f: &mut dyn FnMut(StateArray<'_, T, D>));
+    /// Visits every array mutably, in the order of [`IntegratorState::arrays`].
+    fn arrays_mut(&mut self, f: &mut dyn FnMut(StateArrayMut<'_, T, D>));
+}
+
 /// Mutable access to the state an integrator updates, and the rates of the last interaction.
-pub struct StepView<'a, T: Real, const D: usize> {
+pub struct StepView<'a, T: Real, const D: usize, S> {
     /// Positions (m).
     pub pos: &'a mut [Vector<T, D>],
     /// Velocities (m/s).
     pub vel: &'a mut [Vector<T, D>],
     /// Densities (kg/m^3).
     pub rho: &'a mut [T],
-    /// Saved positions (integrator state).
-    pub pos_saved: &'a mut [Vector<T, D>],
-    /// Saved velocities (integrator state).
-    pub vel_saved: &'a mut [Vector<T, D>],
-    /// Saved densities (integrator state).
-    pub rho_saved: &'a mut [T],
+    /// The scheme's own state ([`Integrator::State`]), indexed like the particles.
+    pub state: &'a mut S,
     /// Particle kinds.
     pub kind: &'a [ParticleKind],
     /// Interaction accelerations without gravity (m/s^2).
@@ -64,6 +96,9 @@ pub enum Evaluation {
 
 /// What the solver offers an integrator.
 pub trait Stepper<T: Real, const D: usize> {
+    /// The integrator's per-particle state, which the solver keeps (and re-sorts with the
+    /// particles).
+    type State: IntegratorState<T, D>;
     /// Computes pressures, accelerations and density rates at the current state. Where some
     /// particle has moved more than half the neighbour skin since the last neighbour build,
     /// the particles are first re-sorted by cell (every per-particle array, the saved state
@@ -76,7 +111,7 @@ pub trait Stepper<T: Real, const D: usize> {
     /// `t_limit` (s).
     fn time_step(&self, t_limit: f64) -> f64;
     /// The state and the last rates.
-    fn view(&mut self) -> StepView<'_, T, D>;
+    fn view(&mut self) -> StepView<'_, T, D, Self::State>;
     /// Moves prescribed (moving) boundary particles to time `t` (s), setting their velocity.
     fn move_boundaries(&mut self, t: f64);
     /// Current time (s).
@@ -87,8 +122,10 @@ pub trait Stepper<T: Real, const D: usize> {
 pub trait Integrator: Clone + Send + Sync + std::fmt::Debug + 'static {
     /// Name used in reports.
     const NAME: &'static str;
+    /// The per-particle state the scheme carries between stages and steps.
+    type State<T: Real, const D: usize>: IntegratorState<T, D>;
     /// One step, not passing `t_limit` (s).
-    fn advance<T: Real, const D: usize, S: Stepper<T, D>>(
+    fn advance<T: Real, const D: usize, S: Stepper<T, D, State = Self::State<T, D>>>(
         &mut self,
         s: &mut S,
         t_limit: f64,

@@ -1,9 +1,10 @@
 //! Symplectic position-Verlet scheme in the DualSPHysics form (`JSphCpuSingle.cpp`,
 //! `ComputeSymplecticPre/Corr`; Nunziata 2025, eqs. 2.20-2.23; Leimkuhler & Reich 2004).
 
-use super::{Evaluation, Integrator, Stepper};
+use super::{Evaluation, Integrator, IntegratorState, StateArray, StateArrayMut, Stepper};
+use crate::dim::Vector;
 use crate::error::SimulationError;
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -16,10 +17,51 @@ use rayon::prelude::*;
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Symplectic;
 
+/// What [`Symplectic`] saves at the start of a step for its corrector: `r^n`, `v^n`,
+/// `rho^n` of every particle.
+#[derive(Debug, Clone)]
+pub struct SymplecticState<T: Real, const D: usize> {
+    /// Positions at the start of the step (m).
+    pub pos: Vec<Vector<T, D>>,
+    /// Velocities at the start of the step (m/s).
+    pub vel: Vec<Vector<T, D>>,
+    /// Densities at the start of the step (kg/m^3).
+    pub rho: Vec<T>,
+}
+
+impl<T: Real, const D: usize> Default for SymplecticState<T, D> {
+    fn default() -> Self {
+        Self {
+            pos: Vec::new(),
+            vel: Vec::new(),
+            rho: Vec::new(),
+        }
+    }
+}
+
+impl<T: Real, const D: usize> IntegratorState<T, D> for SymplecticState<T, D> {
+    fn init(&mut self, p: &Particles<T, D>) {
+        self.pos.clone_from(&p.pos);
+        self.vel.clone_from(&p.vel);
+        self.rho.clone_from(&p.rho);
+    }
+    fn arrays(&self, f: &mut dyn FnMut(StateArray<'_, T, D>)) {
+        f(StateArray::Vectors(&self.pos));
+        f(StateArray::Vectors(&self.vel));
+        f(StateArray::Scalars(&self.rho));
+    }
+    fn arrays_mut(&mut self, f: &mut dyn FnMut(StateArrayMut<'_, T, D>)) {
+        f(StateArrayMut::Vectors(&mut self.pos));
+        f(StateArrayMut::Vectors(&mut self.vel));
+        f(StateArrayMut::Scalars(&mut self.rho));
+    }
+}
+
 impl Integrator for Symplectic {
     const NAME: &'static str = "Symplectic";
+    type State<T: Real, const D: usize> = SymplecticState<T, D>;
 
-    fn advance<T: Real, const D: usize, S: Stepper<T, D>>(
+    fn advance<T: Real, const D: usize, S: Stepper<T, D, State = SymplecticState<T, D>>>(
         &mut self,
         s: &mut S,
         t_limit: f64,
@@ -35,9 +77,9 @@ impl Integrator for Symplectic {
                 .par_iter_mut()
                 .zip(v.vel.par_iter_mut())
                 .zip(v.rho.par_iter_mut())
-                .zip(v.pos_saved.par_iter_mut())
-                .zip(v.vel_saved.par_iter_mut())
-                .zip(v.rho_saved.par_iter_mut())
+                .zip(v.state.pos.par_iter_mut())
+                .zip(v.state.vel.par_iter_mut())
+                .zip(v.state.rho.par_iter_mut())
                 .zip(v.kind.par_iter())
                 .zip(v.acc.par_iter().zip(v.drho.par_iter()))
                 .for_each(|(((((((x, u), r), x0), u0), r0), k), (a, dr))| {
@@ -69,9 +111,9 @@ impl Integrator for Symplectic {
                 .par_iter_mut()
                 .zip(v.vel.par_iter_mut())
                 .zip(v.rho.par_iter_mut())
-                .zip(v.pos_saved.par_iter())
-                .zip(v.vel_saved.par_iter())
-                .zip(v.rho_saved.par_iter())
+                .zip(v.state.pos.par_iter())
+                .zip(v.state.vel.par_iter())
+                .zip(v.state.rho.par_iter())
                 .zip(v.kind.par_iter())
                 .zip(v.acc.par_iter().zip(v.drho.par_iter()))
                 .for_each(|(((((((x, u), r), x0), u0), r0), k), (a, dr))| {

@@ -1,10 +1,11 @@
 //! Verlet scheme in the DualSPHysics form (`JSphCpu.cpp`, `ComputeVerlet`; Dominguez et al.
 //! 2022), after Verlet (1967).
 
-use super::{Evaluation, Integrator, Stepper};
+use super::{Evaluation, Integrator, IntegratorState, StateArray, StateArrayMut, Stepper};
+use crate::dim::Vector;
 use crate::error::ConfigError;
 use crate::error::SimulationError;
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -32,6 +33,39 @@ impl Verlet {
     }
 }
 
+/// What [`Verlet`] carries to the next step: `v^(n-1)` and `rho^(n-1)` of every particle.
+#[derive(Debug, Clone)]
+pub struct VerletState<T: Real, const D: usize> {
+    /// Velocities of the previous step (m/s).
+    pub vel: Vec<Vector<T, D>>,
+    /// Densities of the previous step (kg/m^3).
+    pub rho: Vec<T>,
+}
+
+impl<T: Real, const D: usize> Default for VerletState<T, D> {
+    fn default() -> Self {
+        Self {
+            vel: Vec::new(),
+            rho: Vec::new(),
+        }
+    }
+}
+
+impl<T: Real, const D: usize> IntegratorState<T, D> for VerletState<T, D> {
+    fn init(&mut self, p: &Particles<T, D>) {
+        self.vel.clone_from(&p.vel);
+        self.rho.clone_from(&p.rho);
+    }
+    fn arrays(&self, f: &mut dyn FnMut(StateArray<'_, T, D>)) {
+        f(StateArray::Vectors(&self.vel));
+        f(StateArray::Scalars(&self.rho));
+    }
+    fn arrays_mut(&mut self, f: &mut dyn FnMut(StateArrayMut<'_, T, D>)) {
+        f(StateArrayMut::Vectors(&mut self.vel));
+        f(StateArrayMut::Scalars(&mut self.rho));
+    }
+}
+
 impl Default for Verlet {
     /// Euler step every 40 steps, as DualSPHysics.
     fn default() -> Self {
@@ -44,8 +78,9 @@ impl Default for Verlet {
 
 impl Integrator for Verlet {
     const NAME: &'static str = "Verlet";
+    type State<T: Real, const D: usize> = VerletState<T, D>;
 
-    fn advance<T: Real, const D: usize, S: Stepper<T, D>>(
+    fn advance<T: Real, const D: usize, S: Stepper<T, D, State = VerletState<T, D>>>(
         &mut self,
         s: &mut S,
         t_limit: f64,
@@ -69,8 +104,8 @@ impl Integrator for Verlet {
                 .par_iter_mut()
                 .zip(v.vel.par_iter_mut())
                 .zip(v.rho.par_iter_mut())
-                .zip(v.vel_saved.par_iter_mut())
-                .zip(v.rho_saved.par_iter_mut())
+                .zip(v.state.vel.par_iter_mut())
+                .zip(v.state.rho.par_iter_mut())
                 .zip(v.kind.par_iter())
                 .zip(v.acc.par_iter().zip(v.drho.par_iter()))
                 .for_each(|((((((x, u), r), um1), rm1), k), (a, dr))| {

@@ -6,7 +6,7 @@ use super::{
 };
 use crate::dim::Vector;
 use crate::error::{ConfigError, require_in, require_positive};
-use crate::integrator::Integrator;
+use crate::integrator::{Integrator, IntegratorState};
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::{Axis, CellList, NeighbourList};
 use crate::particles::{Particles, PermuteScratch};
@@ -389,11 +389,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         for (pr, &r) in particles.press.iter_mut().zip(&particles.rho) {
             *pr = self.eos.pressure(r);
         }
+        let mut istate = <I::State<T, D>>::default();
+        istate.init(&particles);
         Ok(Solver {
             kernel,
             visc: self.visc,
             diff: self.diff,
             integrator: self.integrator,
+            istate,
             eos: self.eos,
             env,
             gravity: Vector::<T, D>::from_fn(|k, _| T::lit(self.gravity[k])),

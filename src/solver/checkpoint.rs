@@ -16,7 +16,7 @@
 
 use super::{PhaseTimes, RunStats, Solver};
 use crate::dim::Vector;
-use crate::integrator::Integrator;
+use crate::integrator::{Integrator, IntegratorState, StateArray, StateArrayMut};
 use crate::kernel::Kernel;
 use crate::neighbours::BoundaryNeighbours;
 use crate::particles::ParticleKind;
@@ -29,7 +29,7 @@ pub const CHECKPOINT_MAGIC: [u8; 8] = *b"SPHWCKPT";
 
 /// The version of the byte layout that [`Solver::save_state`] writes and
 /// [`Solver::load_state`] reads (see `docs/checkpoint.md`).
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 2;
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 3;
 
 /// Bytes before the header strings: magic, format version, file length.
 const PREFIX: usize = 8 + 4 + 8;
@@ -258,12 +258,14 @@ impl<'a> Dec<'a> {
 }
 
 /// What a checkpoint holds besides the header, decoded and checked, before it is applied.
-struct State<T: Real, const D: usize> {
+struct State<T: Real, const D: usize, S> {
     time: f64,
     motion_time: f64,
     integrator: u64,
     stats: RunStats,
     particles: crate::particles::Particles<T, D>,
+    /// The integrator's per-particle state.
+    istate: S,
     list_builds: u64,
     list_ref: Option<Vec<Vector<T, D>>>,
     ghost_builds: u64,
@@ -434,9 +436,10 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             e.u32(v);
         }
         e.vectors(&p.pos_ref);
-        e.vectors(&p.pos_saved);
-        e.vectors(&p.vel_saved);
-        e.reals(&p.rho_saved);
+        self.istate.arrays(&mut |a| match a {
+            StateArray::Vectors(v) => e.vectors(v),
+            StateArray::Scalars(v) => e.reals(v),
+        });
         e.vectors(&p.normal);
         e.vectors(&p.normal_ref);
         for list in [&self.list, &self.ghosts] {
@@ -597,7 +600,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     }
 
     /// Decodes and checks the state after the header.
-    fn decode(&self, d: &mut Dec<'_>) -> Result<State<T, D>, CheckpointError> {
+    fn decode(&self, d: &mut Dec<'_>) -> Result<State<T, D, I::State<T, D>>, CheckpointError> {
         let time = d.f64()?;
         let motion_time = d.f64()?;
         let integrator = d.u64()?;
@@ -647,9 +650,21 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         p.id = d.u32s(n)?;
         p.motion = d.u32s(n)?;
         p.pos_ref = d.vectors(n)?;
-        p.pos_saved = d.vectors(n)?;
-        p.vel_saved = d.vectors(n)?;
-        p.rho_saved = d.reals(n)?;
+        let mut istate = <I::State<T, D>>::default();
+        let mut failed = None;
+        istate.arrays_mut(&mut |a| {
+            if failed.is_some() {
+                return;
+            }
+            let read = match a {
+                StateArrayMut::Vectors(v) => d.vectors(n).map(|x| *v = x),
+                StateArrayMut::Scalars(v) => d.reals(n).map(|x| *v = x),
+            };
+            failed = read.err();
+        });
+        if let Some(e) = failed {
+            return Err(e);
+        }
         p.normal = d.vectors(n)?;
         p.normal_ref = d.vectors(n)?;
         let mine = Self::particle_hash(&self.particles);
@@ -721,6 +736,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             integrator,
             stats,
             particles: p,
+            istate,
             list_builds,
             list_ref,
             ghost_builds,
@@ -732,7 +748,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     /// Applies a decoded state; the one check left (the particles sorted on the lists'
     /// reference positions) comes before any change.
-    fn apply(&mut self, s: State<T, D>) -> Result<(), CheckpointError> {
+    fn apply(&mut self, s: State<T, D, I::State<T, D>>) -> Result<(), CheckpointError> {
         let mut integrator = self.integrator.clone();
         integrator.set_state(s.integrator);
         if integrator.state() != s.integrator {
@@ -756,6 +772,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self.motion_time = s.motion_time;
         self.stats = s.stats;
         self.particles = s.particles;
+        self.istate = s.istate;
         match &s.list_ref {
             Some(x_ref) => {
                 self.cells.mark_reordered();

@@ -51,7 +51,9 @@ pub use stats::{PhaseTimes, RunStats};
 
 use crate::dim::Vector;
 use crate::integrator::Symplectic;
-use crate::integrator::{Evaluation, Integrator, StepView, Stepper};
+use crate::integrator::{
+    Evaluation, Integrator, IntegratorState, StateArray, StateArrayMut, StepView, Stepper,
+};
 use crate::kernel::{Kernel, KernelContext, WendlandC2};
 use crate::neighbours::{Axis, BoundaryNeighbours, CellList, NeighbourList};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
@@ -74,6 +76,8 @@ pub struct Solver<
     visc: V,
     diff: F,
     integrator: I,
+    /// The integrator's per-particle state, indexed like the particles.
+    istate: I::State<T, D>,
     eos: Tait,
     env: PairEnv<T>,
     gravity: Vector<T, D>,
@@ -287,6 +291,11 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         &self.particles
     }
 
+    /// The integrator's per-particle state (in the particles' order).
+    pub fn integrator_state(&self) -> &I::State<T, D> {
+        &self.istate
+    }
+
     /// Mutable access to the particles, e.g. to set initial velocities. Changing their number
     /// is not allowed (rate buffers are sized at build).
     pub fn particles_mut(&mut self) -> &mut Particles<T, D> {
@@ -390,15 +399,20 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             + b(&p.id)
             + b(&p.motion)
             + b(&p.pos_ref)
-            + b(&p.pos_saved)
-            + b(&p.vel_saved)
-            + b(&p.rho_saved)
             + b(&p.normal)
             + b(&p.normal_ref);
+        let mut state = 0;
+        self.istate.arrays(&mut |a| {
+            state += match a {
+                StateArray::Vectors(v) => b(v),
+                StateArray::Scalars(v) => b(v),
+            }
+        });
         let rates = b(&self.acc) + b(&self.drho) + b(&self.visc_dt) + b(&self.pairs);
         let mdbc = b(&self.mdbc_rho) + b(&self.vel_int) + b(&self.ghost_pos) + b(&self.mdbc_on);
         let shifting = self.shifting.as_ref().map_or(0, |s| s.bytes());
         particles
+            + state
             + rates
             + b(&self.rec)
             + b(&self.shepard)
@@ -419,8 +433,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// grid and the neighbour lists on the current positions.
     fn rebuild_neighbours(&mut self) {
         self.cells.build(&self.particles.pos);
-        self.particles
-            .permute(self.cells.order(), &mut self.scratch);
+        let order = self.cells.order();
+        self.particles.permute(order, &mut self.scratch);
+        let scratch = &mut self.scratch;
+        self.istate.arrays_mut(&mut |a| match a {
+            StateArrayMut::Vectors(v) => Particles::permute_vectors(v, order, scratch),
+            StateArrayMut::Scalars(v) => Particles::permute_scalars(v, order, scratch),
+        });
         self.cells.mark_reordered();
         let bound = if self.boundary == BoundaryMethod::Dbc {
             BoundaryNeighbours::FluidOnly
@@ -598,6 +617,8 @@ fn wrap_positions<T: Real, const D: usize>(pos: &mut [Vector<T, D>], dom: &[Axis
 impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>
     Stepper<T, D> for Solver<D, K, V, I, F, T>
 {
+    type State = I::State<T, D>;
+
     fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError> {
         let t0 = Instant::now();
         self.wrap_periodic();
@@ -777,15 +798,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         dt
     }
 
-    fn view(&mut self) -> StepView<'_, T, D> {
+    fn view(&mut self) -> StepView<'_, T, D, I::State<T, D>> {
         let p = &mut self.particles;
         StepView {
             pos: &mut p.pos,
             vel: &mut p.vel,
             rho: &mut p.rho,
-            pos_saved: &mut p.pos_saved,
-            vel_saved: &mut p.vel_saved,
-            rho_saved: &mut p.rho_saved,
+            state: &mut self.istate,
             kind: &p.kind,
             acc: &self.acc,
             drho: &self.drho,

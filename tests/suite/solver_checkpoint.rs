@@ -11,7 +11,7 @@
 
 use sphwave::Real;
 use sphwave::dim::Vector;
-use sphwave::integrator::{Integrator, Symplectic, Verlet};
+use sphwave::integrator::{Integrator, IntegratorState, StateArray, Symplectic, Verlet};
 use sphwave::kernel::{Kernel, SmoothingLength, WendlandC2};
 use sphwave::particles::{ParticleKind, Particles};
 use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Tait, Viscosity};
@@ -120,12 +120,35 @@ fn bits<T: Real, const D: usize>(p: &Particles<T, D>) -> Vec<(&'static str, Vec<
         ("id", p.id.iter().map(|&k| k as u64).collect()),
         ("motion", p.motion.iter().map(|&k| k as u64).collect()),
         ("pos_ref", v(&p.pos_ref)),
-        ("pos_saved", v(&p.pos_saved)),
-        ("vel_saved", v(&p.vel_saved)),
-        ("rho_saved", s(&p.rho_saved)),
         ("normal", v(&p.normal)),
         ("normal_ref", v(&p.normal_ref)),
     ]
+}
+
+/// The bits of every array of a solver's integrator state, in order.
+fn state_bits<const D: usize, K, V, I, F, T>(s: &Solver<D, K, V, I, F, T>) -> Vec<Vec<u64>>
+where
+    K: Kernel,
+    V: Viscosity,
+    I: Integrator,
+    F: DensityDiffusion,
+    T: Real,
+{
+    let mut out = Vec::new();
+    s.integrator_state().arrays(&mut |a| {
+        out.push(match a {
+            StateArray::Vectors(v) => v
+                .iter()
+                .flat_map(|x| {
+                    x.iter()
+                        .map(|c| c.to_f64_lossless().to_bits())
+                        .collect::<Vec<_>>()
+                })
+                .collect(),
+            StateArray::Scalars(v) => v.iter().map(|c| c.to_f64_lossless().to_bits()).collect(),
+        })
+    });
+    out
 }
 
 /// Asserts that two solvers hold bitwise the same state.
@@ -158,6 +181,9 @@ fn assert_same<const D: usize, K, V, I, F, T>(
         assert!(first.is_none(), "{name} differs first at element {first:?}");
         assert_eq!(x.len(), y.len(), "{name} length");
     }
+    let (xa, xb) = (state_bits(a), state_bits(b));
+    assert!(!xa.is_empty(), "the integrator state has arrays");
+    assert_eq!(xa, xb, "integrator state");
     // Active absorption's state (Debug: its NaN "no surface" readings compare equal).
     let awas = |s: &Solver<D, K, V, I, F, T>| s.awas().map(|(_, st)| format!("{st:?}"));
     assert_eq!(awas(a), awas(b), "active absorption state");

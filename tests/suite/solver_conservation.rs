@@ -64,7 +64,6 @@ fn periodic_box<const D: usize>(n: usize, seed: u64) -> (Particles<f64, D>, [Axi
     for v in p.vel.iter_mut() {
         *v = Vector::<f64, D>::from_fn(|_, _| rng.random_range(-0.1..0.1));
     }
-    p.vel_saved.clone_from(&p.vel);
     (p, [Axis::Periodic { lo: 0.0, hi: l }; D])
 }
 

@@ -51,8 +51,6 @@ fn block<const D: usize>(n: usize, form: PressureGradient) -> Block<D> {
         let pr = P0 + (0..D).map(|k| grad[k] * p.pos[i][k]).sum::<f64>();
         p.rho[i] = eos.density(pr);
     }
-    p.rho_saved.clone_from(&p.rho);
-    p.pos_saved.clone_from(&p.pos);
     let h = SmoothingLength::CoefH(1.3).h(DP, D).unwrap();
     let dom = [Axis::Bounded {
         lo: -2.0 * DP,

@@ -64,7 +64,6 @@ fn jittered_box(n: usize, jitter: f64, u: [f64; 2]) -> (Particles<f64, 2>, [Axis
             RHO0 * DP * DP,
         );
     }
-    p.vel_saved.clone_from(&p.vel);
     (p, [Axis::Periodic { lo: 0.0, hi: l }; 2])
 }
 
@@ -158,7 +157,6 @@ fn channel(shifting: Option<Shifting>, u: f64) -> (DualSphysics2d, f64) {
             p.vel[i][0] = u;
         }
     }
-    p.vel_saved.clone_from(&p.vel);
     let b = SolverBuilder::new(p, h, eos, dom)
         .gravity([0.0, -g])
         .viscosity(Artificial::new(0.01, 1.0).unwrap())
@@ -358,7 +356,6 @@ fn box_run() -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
     for v in p.vel.iter_mut() {
         *v = Vector::<f64, 2>::from_fn(|_, _| rng.random_range(-0.1..0.1));
     }
-    p.vel_saved.clone_from(&p.vel);
     let eos = Tait::from_c0(2.0, RHO0, 7.0).unwrap();
     let mut s: Solver<2, WendlandC2, NoViscosity, Symplectic, MolteniColagrossi, f64> =
         SolverBuilder::new(p, h2d(), eos, dom)
