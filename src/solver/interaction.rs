@@ -4,7 +4,10 @@
 //! no locks or atomics; the neighbour order is fixed by the Verlet list (built from the cell
 //! grid and the sort), so the result is bitwise identical for any number of threads.
 //!
-//! Per pair (`r_ab = x_a - x_b`, `grad W_ab = fac r_ab`), for a fluid particle `a`:
+//! Per pair (`r_ab = x_a - x_b`, `grad W_ab = fac r_ab`), for a fluid particle `a` (each term a
+//! named function of `physics`: [`crate::physics::symmetric_pressure`],
+//! [`crate::physics::difference_pressure`], [`crate::physics::continuity`], the
+//! [`Viscosity`] and [`DensityDiffusion`] options):
 //! - momentum (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30, eq. 3.3 with the artificial
 //!   viscosity of eq. 4.1; DualSPHysics, Dominguez et al. 2022, Comput. Part. Mech. 9, eq. 7):
 //!   `dv_a/dt = -sum_b m_b (P_a + P_b)/(rho_a rho_b) grad W_ab + viscous term` (gravity is
@@ -46,7 +49,10 @@ use crate::dim::Vector;
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::NeighbourList;
 use crate::particles::ParticleKind;
-use crate::physics::{DensityDiffusion, Pair, PairEnv, Tait, Viscosity};
+use crate::physics::{
+    DensityDiffusion, Pair, PairEnv, Tait, Viscosity, continuity, difference_pressure,
+    symmetric_pressure,
+};
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -541,8 +547,8 @@ fn fluid_pairs<
             let pb = rb[2 * D + 1];
             if NC {
                 // The viscous part, both pressure forms and L_a (see `corrected_pressure`).
-                let c_sym = -(mfb * (pa + pb) * inv_rho_a);
-                let c_asym = -(mfb * (pb - pa) * inv_rho_a);
+                let c_sym = -symmetric_pressure(mfb, pa, pb, inv_rho_a);
+                let c_asym = -difference_pressure(mfb, pa, pb, inv_rho_a);
                 for k in 0..D {
                     s_acc[k][l] += x * r[k] + y * v_visc[k];
                     nc_sym[k][l] += c_sym * r[k];
@@ -556,13 +562,13 @@ fn fluid_pairs<
                 let sh = inside * batch.sh[i] + (T::one() - inside);
                 nc_min[l] = if sh < nc_min[l] { sh } else { nc_min[l] };
             } else {
-                let c_r = x - mfb * (pa + pb) * inv_rho_a;
+                let c_r = x - symmetric_pressure(mfb, pa, pb, inv_rho_a);
                 for k in 0..D {
                     s_acc[k][l] += c_r * r[k] + y * v_visc[k];
                 }
             }
             let dd = diff.drho(&pair, r[D - 1], env);
-            s_drho[l] += mfb * vr * rho_a + mask * dd;
+            s_drho[l] += continuity(mfb, vr, rho_a) + mask * dd;
             let t = inside * vr_visc * inv_r2_eta2;
             s_vmax[l] = if t > s_vmax[l] { t } else { s_vmax[l] };
             s_count[l] += inside;
@@ -606,7 +612,7 @@ fn boundary_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D
                 vr += (own[D + k] - rb[D + k]) * r[k];
             }
             let mask = rb[2 * D + 3];
-            s_drho[l] += mask * rb[2 * D + 2] * fac / rb[2 * D] * vr * rho_a;
+            s_drho[l] += continuity(mask * rb[2 * D + 2] * fac / rb[2 * D], vr, rho_a);
             s_count[l] += inside * mask;
         }
     }
