@@ -65,6 +65,76 @@ pub fn harmonic(
     })
 }
 
+/// The loss of wave height along the tank, fitted across gauges: `ln(A / A_target) = c + s
+/// x / lambda` by least squares over the gauges' first-harmonic ratios ([`decay_fit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecayFit {
+    /// The fraction of the height lost per wavelength travelled, `1 - exp(s)`.
+    pub per_wavelength: f64,
+    /// The standard error of the slope `s` (per wavelength; about the standard error of
+    /// [`DecayFit::per_wavelength`] for small losses).
+    pub slope_std_error: f64,
+    /// `exp(c)`: the height ratio the fit puts at the paddle (`x = 0`).
+    pub at_paddle: f64,
+}
+
+/// The decay of the first-harmonic height along the tank from the gauges of `reports` (at
+/// least 3 at distinct positions, every ratio finite and > 0): a straight line through
+/// `ln(amp_ratio)` against `x_over_lambda`, so that the scatter of one gauge does not decide
+/// the answer; the slope's standard error is `sqrt(SSR / ((n - 2) Sxx))` (ordinary least
+/// squares).
+///
+/// # Errors
+/// [`ConfigError::Invalid`] naming `reports` when there are fewer than 3 gauges, their
+/// positions coincide, or a ratio is not finite and positive.
+pub fn decay_fit(reports: &[HarmonicReport]) -> Result<DecayFit, ConfigError> {
+    let bad = |reason: String| ConfigError::Invalid {
+        field: "reports".into(),
+        reason,
+    };
+    if reports.len() < 3 {
+        return Err(bad(format!(
+            "{} gauges; a fit needs at least 3",
+            reports.len()
+        )));
+    }
+    if let Some(r) = reports
+        .iter()
+        .find(|r| !(r.amp_ratio.is_finite() && r.amp_ratio > 0.0))
+    {
+        return Err(bad(format!(
+            "height ratio {} at x / lambda = {}",
+            r.amp_ratio, r.x_over_lambda
+        )));
+    }
+    let n = reports.len() as f64;
+    let x: Vec<f64> = reports.iter().map(|r| r.x_over_lambda).collect();
+    let y: Vec<f64> = reports.iter().map(|r| r.amp_ratio.ln()).collect();
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxx: f64 = x.iter().map(|xi| (xi - mx) * (xi - mx)).sum();
+    if !(sxx > 0.0) {
+        return Err(bad("the gauges share one position".into()));
+    }
+    let slope = x
+        .iter()
+        .zip(&y)
+        .map(|(xi, yi)| (xi - mx) * (yi - my))
+        .sum::<f64>()
+        / sxx;
+    let c = my - slope * mx;
+    let ssr: f64 = x
+        .iter()
+        .zip(&y)
+        .map(|(xi, yi)| (yi - c - slope * xi).powi(2))
+        .sum();
+    Ok(DecayFit {
+        per_wavelength: 1.0 - slope.exp(),
+        slope_std_error: (ssr / ((n - 2.0) * sxx)).sqrt(),
+        at_paddle: c.exp(),
+    })
+}
+
 /// One gauge's regular-wave result against the target.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HarmonicReport {
@@ -189,6 +259,53 @@ pub fn reflection_least_squares(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn gauge(x_over_lambda: f64, amp_ratio: f64) -> HarmonicReport {
+        HarmonicReport {
+            x: x_over_lambda,
+            x_over_lambda,
+            harmonics: Harmonics {
+                amplitude: amp_ratio,
+                phase: 0.0,
+                second_amplitude: 0.0,
+                second_phase: 0.0,
+                mean: 0.0,
+            },
+            amp_ratio,
+            phase_error: 0.0,
+            second_ratio: 0.0,
+        }
+    }
+
+    #[test]
+    fn decay_fit_recovers_an_exponential_loss_and_its_scatter() {
+        // 0.98 at the paddle, 10 % lost per wavelength, exactly: zero residual.
+        let exact: Vec<_> = [0.5, 1.0, 1.25, 1.5, 1.75]
+            .iter()
+            .map(|&x| gauge(x, 0.98 * 0.9f64.powf(x)))
+            .collect();
+        let f = decay_fit(&exact).unwrap();
+        assert!((f.per_wavelength - 0.1).abs() < 1e-14, "{f:?}");
+        assert!((f.at_paddle - 0.98).abs() < 1e-14, "{f:?}");
+        assert!(f.slope_std_error < 1e-14, "{f:?}");
+        // Three gauges, the middle one off the line by e^0.03: the fitted slope is unchanged
+        // (symmetric residuals), SSR = 0.03^2 (2/3)^2 + 2 (0.03/3)^2 = 6e-4, Sxx = 0.5.
+        let y = |x: f64| (0.9f64.ln() * x).exp();
+        let three = [
+            gauge(0.5, y(0.5)),
+            gauge(1.0, y(1.0) * 0.03f64.exp()),
+            gauge(1.5, y(1.5)),
+        ];
+        let f = decay_fit(&three).unwrap();
+        assert!((f.per_wavelength - 0.1).abs() < 1e-14, "{f:?}");
+        assert!(
+            (f.slope_std_error - (6e-4f64 / 0.5).sqrt()).abs() < 1e-14,
+            "{f:?}"
+        );
+        assert!(decay_fit(&three[..2]).is_err());
+        assert!(decay_fit(&[gauge(1.0, 0.9), gauge(1.0, 0.8), gauge(1.0, 0.7)]).is_err());
+        assert!(decay_fit(&[gauge(0.5, 0.9), gauge(1.0, f64::NAN), gauge(1.5, 0.7)]).is_err());
+    }
 
     fn h_of(z: Complex<f64>) -> Harmonics {
         Harmonics {

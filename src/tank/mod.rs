@@ -33,7 +33,8 @@ mod run;
 mod scene;
 
 pub use analysis::{
-    HarmonicReport, Harmonics, Reflection, harmonic, reflection_least_squares, regular_report,
+    DecayFit, HarmonicReport, Harmonics, Reflection, decay_fit, harmonic, reflection_least_squares,
+    regular_report,
 };
 pub use awas::{AwasGain, AwasSettings};
 pub use config::{Absorber, DEFAULT_GAUGES, Drive, Sides, WaveTank};

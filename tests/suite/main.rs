@@ -34,6 +34,7 @@ mod solver_simd_paths;
 mod spectral_analysis;
 mod tank_3d;
 mod tank_awas;
+mod tank_decay;
 mod tank_geometry;
 mod tank_mdbc_noslip;
 mod tank_relaxation;
