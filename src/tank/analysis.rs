@@ -113,7 +113,7 @@ pub fn decay_fit(reports: &[HarmonicReport]) -> Result<DecayFit, ConfigError> {
     let mx = x.iter().sum::<f64>() / n;
     let my = y.iter().sum::<f64>() / n;
     let sxx: f64 = x.iter().map(|xi| (xi - mx) * (xi - mx)).sum();
-    if !(sxx > 0.0) {
+    if sxx.is_nan() || sxx <= 0.0 {
         return Err(bad("the gauges share one position".into()));
     }
     let slope = x
