@@ -683,12 +683,11 @@ fn validate_sizes_a_huge_case_without_building_it_and_refuses_it() {
     // About 87 M particles (some 50 GB): under a 4 GB address-space limit, building them would
     // abort the process; sizing them takes no memory. The default limit follows the
     // address-space limit here (on any machine).
-    let start = std::time::Instant::now();
+    // The address-space limit is the proof that nothing was built: exit 2 with the
+    // refusal, not an aborted allocation.
     let o = sphwave_limited(4_000_000, &["validate", case, "--json"]);
-    let secs = start.elapsed().as_secs_f64();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(secs < 10.0, "refused in {secs} s");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON document");
     assert_eq!(v["valid"], serde_json::json!([]));
     let problem = v["problems"][0].as_str().unwrap();
@@ -825,13 +824,17 @@ fn out_that_cannot_be_written_is_refused_before_the_run() {
     std::fs::write(&file, "not a folder").unwrap();
     let below = file.join("out");
     for (out, needle) in [(&file, "is not a folder"), (&below, "cannot create it")] {
-        let start = std::time::Instant::now();
-        let o = sphwave(&["run", "--out", out.to_str().unwrap(), "--quiet"]);
+        // Without --quiet, so that a run would show itself on stderr.
+        let o = sphwave(&["run", "--out", out.to_str().unwrap()]);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains("--out") && err.contains(needle), "{err}");
-        // Refused before the run (the default case runs for about a minute).
-        assert!(start.elapsed().as_secs_f64() < 10.0);
+        // Refused before the run: neither the line a built solver prints nor the run's
+        // summary ("default: 2984 particles (2160 fluid), 2D, dp = ...", "... steps in ...").
+        assert!(
+            !err.contains(", 2D, dp = ") && !err.contains(" steps in "),
+            "{err}"
+        );
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
     assert_eq!(tree(&dir), vec![file.clone()]);

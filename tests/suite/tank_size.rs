@@ -2,6 +2,7 @@
 //! generating them: 2D and 3D, damping zone, beach, no absorber, flap, side walls and periodic,
 //! and a spacing far too fine to build.
 
+use crate::common::alloc::allocated_bytes;
 use sphwave::particles::ParticleKind;
 use sphwave::tank::{Sides, WaveTank};
 
@@ -75,8 +76,9 @@ fn counts_match_the_built_tank_in_3d() {
 
 #[test]
 fn a_tank_too_large_to_build_is_sized_at_once() {
-    // About 9e7 particles: sized from the layout in well under a second, nothing allocated.
-    let start = std::time::Instant::now();
+    // About 9e7 particles: sized from the layout, without building them (building would
+    // allocate some 10 GB).
+    let before = allocated_bytes();
     let size = coarse()
         .dp(1e-4)
         .unwrap()
@@ -84,7 +86,11 @@ fn a_tank_too_large_to_build_is_sized_at_once() {
         .unwrap()
         .size()
         .unwrap();
-    assert!(start.elapsed().as_secs_f64() < 5.0);
+    let used = allocated_bytes() - before;
+    println!("sizing allocated {used} bytes");
+    // Measured: 321,681 bytes. Limit 1 MiB: three times that, for changes of the layout
+    // code, and four orders of magnitude below what building the particles would take.
+    assert!(used < 1 << 20, "sizing allocated {used} bytes");
     // Fluid: 3000 rows over the depth by the tank length (3 wavelengths) in dp.
     let rows = (0.3f64 / 1e-4).round() as usize;
     let cols = (size.length / 1e-4).round() as usize;
