@@ -88,6 +88,17 @@ impl<T: Real, const D: usize> Default for PermuteScratch<T, D> {
 }
 
 impl<T: Real, const D: usize> PermuteScratch<T, D> {
+    /// Reorders one more per-particle array of vectors like [`Particles::permute`] (new index
+    /// `k` holds old entry `order[k]`), through these buffers.
+    pub fn permute_vectors(&mut self, v: &mut Vec<Vector<T, D>>, order: &[usize]) {
+        gather(v, &mut self.vec, order);
+    }
+
+    /// Reorders one more per-particle array of scalars like [`Particles::permute`].
+    pub fn permute_scalars(&mut self, v: &mut Vec<T>, order: &[usize]) {
+        gather(v, &mut self.scalar, order);
+    }
+
     /// Bytes held by the buffers.
     pub fn bytes(&self) -> usize {
         self.vec.capacity() * std::mem::size_of::<Vector<T, D>>()
@@ -177,21 +188,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
         gather(&mut self.kind, &mut s.kind, order);
         gather(&mut self.id, &mut s.index, order);
         gather(&mut self.motion, &mut s.index, order);
-    }
-
-    /// Reorders one more per-particle array of vectors like [`Particles::permute`] (new index
-    /// `k` holds old entry `order[k]`), through the same scratch buffers.
-    pub fn permute_vectors(
-        v: &mut Vec<Vector<T, D>>,
-        order: &[usize],
-        s: &mut PermuteScratch<T, D>,
-    ) {
-        gather(v, &mut s.vec, order);
-    }
-
-    /// Reorders one more per-particle array of scalars like [`Particles::permute`].
-    pub fn permute_scalars(v: &mut Vec<T>, order: &[usize], s: &mut PermuteScratch<T, D>) {
-        gather(v, &mut s.scalar, order);
     }
 
     /// Total mass (kg), summed in index order.

@@ -437,8 +437,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self.particles.permute(order, &mut self.scratch);
         let scratch = &mut self.scratch;
         self.istate.arrays_mut(&mut |a| match a {
-            StateArrayMut::Vectors(v) => Particles::permute_vectors(v, order, scratch),
-            StateArrayMut::Scalars(v) => Particles::permute_scalars(v, order, scratch),
+            StateArrayMut::Vectors(v) => scratch.permute_vectors(v, order),
+            StateArrayMut::Scalars(v) => scratch.permute_scalars(v, order),
         });
         self.cells.mark_reordered();
         let bound = if self.boundary == BoundaryMethod::Dbc {
@@ -625,16 +625,16 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         // The classic mDBC extrapolates once per step, at its start; the slip modes at every
         // evaluation (DualSPHysics 5.4, `JSphCpuSingle::MdbcBoundCorrection`: `MdbcCorrector`
         // is set for the slip modes only).
-        let mdbc = match self.boundary {
+        let run_mdbc = match self.boundary {
             BoundaryMethod::Mdbc(Slip::WallVelocity) => stage == Evaluation::StepStart,
             BoundaryMethod::Mdbc(_) => true,
             BoundaryMethod::Dbc => false,
         };
-        if mdbc {
+        if run_mdbc {
             boundary::ghost_positions(&self.particles, &self.domain, &mut self.ghost_pos);
         }
         if self.list.needs_rebuild(&self.particles.pos)
-            || (mdbc && self.ghosts.needs_rebuild(&self.ghost_pos))
+            || (run_mdbc && self.ghosts.needs_rebuild(&self.ghost_pos))
         {
             self.rebuild_neighbours();
         }
@@ -657,7 +657,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             },
         );
         let t2 = Instant::now();
-        if let (BoundaryMethod::Mdbc(slip), true) = (self.boundary, mdbc) {
+        if let (BoundaryMethod::Mdbc(slip), true) = (self.boundary, run_mdbc) {
             let (motions, p, t) = (&self.motions, &self.particles, self.motion_time);
             let wall_acc = |b: usize| -> [f64; D] {
                 match motions.get(p.motion[b] as usize) {
