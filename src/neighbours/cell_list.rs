@@ -19,6 +19,14 @@ const fn split(d: usize) -> usize {
     if d >= 3 { 2 } else { 1 }
 }
 
+/// The axis along which cells are consecutive in the sort: the last (vertical) one. A wave
+/// tank is long in x and shallow in z, so runs of the sort along z make any range of
+/// consecutive particles a compact slab of the tank (a few cell columns), which keeps most of
+/// a particle's neighbours within its own range of the sort.
+const fn run_axis(d: usize) -> usize {
+    d - 1
+}
+
 /// The extent of the grid along one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Axis<T> {
@@ -191,10 +199,11 @@ impl<T: Real, const D: usize> CellList<T, D> {
         c
     }
 
+    /// The cell's index in the sort: axis 0 slowest, the last axis ([`run_axis`]) fastest.
     #[inline(always)]
     fn linear(&self, c: &[usize; D]) -> usize {
         let mut idx = 0;
-        for k in (0..D).rev() {
+        for k in 0..D {
             idx = idx * self.ncell[k] + c[k];
         }
         idx
@@ -265,21 +274,26 @@ impl<T: Real, const D: usize> CellList<T, D> {
         mut f: F,
     ) {
         let c = self.cell_coord(x);
-        // Rows: the (2 split + 1)^(D-1) offsets of axes 1..D; along axis 0 the cells
-        // cx-split..=cx+split of a row are consecutive in the sort, so each row is one
-        // contiguous run of particles (up to three on a periodic axis 0 at the wrap).
+        // Rows: the (2 split + 1)^(D-1) offsets of the axes other than the run axis; along
+        // the run axis the cells cr-split..=cr+split of a row are consecutive in the sort, so
+        // each row is one contiguous run of particles (up to three on a periodic run axis, at
+        // the wrap).
+        let ra = run_axis(D);
         let span = 2 * split(D) + 1;
         let reach = split(D) as isize;
         let mut rows = 1usize;
         for _ in 1..D {
             rows *= span;
         }
-        let n0 = self.ncell[0] as isize;
+        let nr = self.ncell[ra] as isize;
         'rows: for code in 0..rows {
             let mut rem = code;
             let mut nc = c;
             let mut shift = Vector::<T, D>::zeros();
-            for k in 1..D {
+            for k in 0..D {
+                if k == ra {
+                    continue;
+                }
                 let off = (rem % span) as isize - reach;
                 rem /= span;
                 let n = self.ncell[k] as isize;
@@ -297,28 +311,28 @@ impl<T: Real, const D: usize> CellList<T, D> {
                 }
                 nc[k] = i as usize;
             }
-            let cx = c[0] as isize;
-            let (lo, hi) = (cx - reach, cx + reach);
-            let (a, b) = (lo.max(0) as usize, hi.min(n0 - 1) as usize);
+            let cr = c[ra] as isize;
+            let (lo, hi) = (cr - reach, cr + reach);
+            let (a, b) = (lo.max(0) as usize, hi.min(nr - 1) as usize);
             self.scan_cells(positions, x, &mut nc, a, b, &shift, &mut f);
-            if self.axes[0].is_periodic() {
-                // The wrapped cells, with the period as shift (n0 >= 3 split: no overlap).
+            if self.axes[ra].is_periodic() {
+                // The wrapped cells, with the period as shift (nr >= 3 split: no overlap).
                 if lo < 0 {
                     let mut s = shift;
-                    s[0] = self.period[0];
-                    let (wa, wb) = ((lo + n0) as usize, (n0 - 1) as usize);
+                    s[ra] = self.period[ra];
+                    let (wa, wb) = ((lo + nr) as usize, (nr - 1) as usize);
                     self.scan_cells(positions, x, &mut nc, wa, wb, &s, &mut f);
                 }
-                if hi >= n0 {
+                if hi >= nr {
                     let mut s = shift;
-                    s[0] = -self.period[0];
-                    self.scan_cells(positions, x, &mut nc, 0, (hi - n0) as usize, &s, &mut f);
+                    s[ra] = -self.period[ra];
+                    self.scan_cells(positions, x, &mut nc, 0, (hi - nr) as usize, &s, &mut f);
                 }
             }
         }
     }
 
-    /// Visits the particles of cells `a..=b` along axis 0 of the row `nc` (axes 1..D), whose
+    /// Visits the particles of cells `a..=b` along the run axis of the row `nc`, whose
     /// images are moved by `shift`: r = x - x_b + shift (a cell wrapped from below the origin
     /// holds particles near `hi`, whose image is one period down).
     #[inline(always)]
@@ -333,9 +347,10 @@ impl<T: Real, const D: usize> CellList<T, D> {
         shift: &Vector<T, D>,
         f: &mut F,
     ) {
-        nc[0] = a;
+        let ra = run_axis(D);
+        nc[ra] = a;
         let first = self.cell_start[self.linear(nc)];
-        nc[0] = b;
+        nc[ra] = b;
         let last = self.cell_start[self.linear(nc) + 1];
         let xs: [T; D] = std::array::from_fn(|k| x[k] + shift[k]);
         let sep = |xb: &Vector<T, D>| {
