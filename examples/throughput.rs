@@ -7,17 +7,20 @@
 //!   coefh = 1.0 (DualSPHysics convention), coefsound = 20, CFL 0.2, Wendland C2, artificial
 //!   alpha = 0.01, Fourtakas delta = 0.1, Symplectic, DBC walls.
 //! - `default_tank`: the scene and numerics of `cases/default.toml` (H 0.04 m, T 0.8 s, depth
-//!   0.3 m, dp 0.02 m, coefh 1.3, coefsound 10, mDBC with the wall velocity, piston paddle,
-//!   damping zone), f64 as the `sphwave` command runs it, timed from t = 2 s (waves running).
+//!   0.3 m, dp 0.02 m, coefh 1.3, coefsound 10, Wendland C4, laminar viscosity 1e-6 m^2/s,
+//!   Fourtakas delta = 0.1, mDBC with the wall velocity, piston paddle, damping zone), f64 as
+//!   the `sphwave` command runs it, timed from t = 2 s (waves running).
 //! - `dambreak3d_f32`: a 3D dam break of about 170,000 particles, the numerics of `tank2d`.
 //!
 //! `cargo run --release --example throughput -- [--case NAME] [--steps N] [--threads 1,2] [--skin S]`
 //! (`--threads` takes a comma-separated list; by default 1 and 2.)
 
 use sphwave::Real;
-use sphwave::physics::{Artificial, Fourtakas, Tait};
+use sphwave::integrator::Integrator;
+use sphwave::kernel::Kernel;
+use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Laminar, Tait, Viscosity};
 use sphwave::scene::Tank;
-use sphwave::solver::presets::DualSphysics;
+use sphwave::solver::presets::{DualSphysics, WaveTankDefault2d};
 use sphwave::solver::{Solver, SolverBuilder};
 use sphwave::tank::WaveTank;
 
@@ -31,9 +34,9 @@ fn skin() -> f64 {
 }
 
 /// One measured row: particle-steps/s.
-fn measure<const D: usize, T: Real>(
+fn measure<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion, T: Real>(
     name: &str,
-    s: &mut DualSphysics<D, T>,
+    s: &mut Solver<D, K, V, I, F, T>,
     steps: usize,
     threads: usize,
 ) -> Option<f64> {
@@ -99,7 +102,7 @@ fn still_box<T: Real, const D: usize>(
 }
 
 /// The default case of the `sphwave` command, run to t = 2 s (the paddle ramped up).
-fn default_tank() -> Solver<2> {
+fn default_tank() -> WaveTankDefault2d {
     let tank = WaveTank::<2>::regular(0.04, 0.8)
         .and_then(|t| t.depth(0.3))
         .and_then(|t| t.dp(0.02))
@@ -109,10 +112,10 @@ fn default_tank() -> Solver<2> {
         .and_then(|t| t.duration(6.4))
         .expect("tank");
     let mut scene = tank.build::<f64>().expect("scene");
-    let mut s: Solver<2> = scene
+    let mut s: WaveTankDefault2d = scene
         .solver_builder()
         .expect("builder")
-        .viscosity(Artificial::new(0.01, 1.0).expect("visc"))
+        .viscosity(Laminar::new(1e-6).expect("visc"))
         .diffusion(Fourtakas::new(0.1).expect("ddt"))
         .cfl(0.2)
         .neighbour_skin(skin())

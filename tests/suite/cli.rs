@@ -223,9 +223,9 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
         ("numerics", "dp", "0.2", &["numerics.dp = 0.2", "depth / 4"]),
         (
             "numerics",
-            "alpha",
-            "20",
-            &["numerics.alpha = 20: must be in [0, 10]"],
+            "nu",
+            "-1",
+            &["numerics.nu = -1: must be finite and > 0"],
         ),
         (
             "numerics",
@@ -327,6 +327,14 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
             needles,
         );
     }
+    // The artificial viscosity's coefficient, on the default case switched to it.
+    let artificial =
+        set(&base, "numerics", "viscosity", "\"artificial\"").replace("nu = 1e-6", "alpha = 0.01");
+    assert_rejected(
+        "range-alpha",
+        &set(&artificial, "numerics", "alpha", "20"),
+        &["numerics.alpha = 20: must be in [0, 10]"],
+    );
     let shift = set(
         &set(&base, "numerics", "shifting", "true"),
         "numerics",

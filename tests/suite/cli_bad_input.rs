@@ -42,10 +42,15 @@ const HANG: Duration = Duration::from_secs(60);
 const BUDGET: f64 = 1.5e6;
 
 /// A small 3D flume (periodic sides, about 11 k particles): the default case in 3D, in
-/// shallower water, at a smaller coefh.
+/// shallower water, at a smaller coefh, with the kernel 3D cases are built for.
 fn flume_3d() -> String {
     let mut t = default_table();
     set(&mut t, &["dimension"], Value::Integer(3));
+    set(
+        &mut t,
+        &["numerics", "kernel"],
+        Value::String("wendland_c2".into()),
+    );
     set(&mut t, &["tank", "depth"], Value::Float(0.15));
     set(&mut t, &["tank", "width"], Value::Float(0.2));
     set(&mut t, &["tank", "sides"], Value::String("periodic".into()));
@@ -546,6 +551,11 @@ fn known_late_failures_are_refused_by_validate() {
     let f = Value::Float;
     let narrow = {
         let t = with(&default, &["dimension"], Value::Integer(3));
+        let t = with(
+            &t,
+            &["numerics", "kernel"],
+            Value::String("wendland_c2".into()),
+        );
         with(&t, &["tank", "width"], f(0.1))
     };
     let calib = read(Path::new(ROOT).join("cases/focused_calibration.toml"));

@@ -13,12 +13,17 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// The default case with `precision = value` in `[numerics]` (replacing the line if there is
-/// one) and, if given, `extra` lines added there too.
+/// one), the kernel f32 is built for (Wendland C2; the default case runs Wendland C4) and,
+/// if given, `extra` lines added there too.
 fn case_with(value: &str, extra: &[&str]) -> String {
     let text = std::fs::read_to_string(Path::new(ROOT).join("cases/default.toml")).unwrap();
     let mut out = Vec::new();
     for line in text.lines() {
         if line.trim_start().starts_with("precision") {
+            continue;
+        }
+        if line.trim_start().starts_with("kernel") {
+            out.push("kernel = \"wendland_c2\"".to_string());
             continue;
         }
         out.push(line.to_string());

@@ -205,7 +205,7 @@ pub struct CalibrationSection {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSection {
-    /// `wendland_c2` or `cubic_spline`.
+    /// `wendland_c2` (default), `wendland_c4` or `cubic_spline`.
     pub kernel: String,
     /// `laminar` or `artificial`.
     pub viscosity: String,

@@ -202,7 +202,8 @@ mod tests {
 
     #[test]
     fn the_case_precision_is_the_solver_scalar() {
-        let base = crate::case::DEFAULT_CASE;
+        // The default case with the kernel f32 is built for (it runs Wendland C4).
+        let base = crate::case::DEFAULT_CASE.replace("\"wendland_c4\"", "\"wendland_c2\"");
         let with = |p: &str| base.replace("precision = \"f64\"", &format!("precision = {p}"));
         let p = plan(&with("\"f32\""));
         assert_eq!(p.precision, Precision::F32);
