@@ -1,7 +1,7 @@
 //! Soak test (slow tier): 10^5 steps of still water in the default tank, the scene of
 //! `cases/default.toml` (2D, 0.3 m deep, dp = 0.02 m, coefh 1.3, coefsound 10, damping from 2 to
-//! 3 wavelengths with beta 10, mDBC with the wall velocity; Wendland C2, artificial viscosity
-//! 0.01, Fourtakas 0.1, Symplectic, CFL 0.2, f64) with the paddle held still: a long run must
+//! 3 wavelengths with beta 10, mDBC with the wall velocity; Wendland C4, laminar viscosity
+//! 1e-6 m^2/s, Fourtakas 0.1, Symplectic, CFL 0.2, f64) with the paddle held still: a long run must
 //! not wake the water up, lose mass or move the level. Checked over the whole run (sampled
 //! every 1000 steps): the fluid mass exactly its initial value (particle masses are constant in
 //! WCSPH, so the sum is bitwise unchanged; asserted), and against the targets the largest fluid
@@ -14,14 +14,14 @@
 //! simulated time: about 4 min of CPU, 2 min on two idle cores).
 
 use sphwave::integrator::Symplectic;
-use sphwave::kernel::WendlandC2;
-use sphwave::physics::{Artificial, Fourtakas};
+use sphwave::kernel::WendlandC4;
+use sphwave::physics::{Fourtakas, Laminar};
 use sphwave::probe::GaugeRecorder;
 use sphwave::solver::Solver;
 use sphwave::tank::{Drive, WaveTank};
 use sphwave::wave::MotionSeries;
 
-type Default2d = Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>;
+type Default2d = Solver<2, WendlandC4, Laminar, Symplectic, Fourtakas>;
 
 const STEPS: u64 = 100_000;
 /// Steps between gauge and speed samples.
@@ -71,7 +71,7 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     let mut s: Default2d = scene
         .solver_builder()
         .unwrap()
-        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .viscosity(Laminar::new(1e-6).unwrap())
         .diffusion(Fourtakas::new(0.1).unwrap())
         .cfl(0.2)
         .build()
@@ -140,10 +140,10 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     assert!(mass_exact && fluid_mass(&s) == mass0);
     assert_eq!(s.particles().fluid_count(), fluid0);
     // The targets, asserted as they are and not met by the solver today. Measured: the largest
-    // fluid speed over the samples 5.2e-2 m/s = 3.1e-2 sqrt(g d) (sampled every 2000 steps it
+    // fluid speed over the samples 5.7e-2 m/s = 3.3e-2 sqrt(g d) (sampled every 2000 steps it
     // stays between 1.6e-3 and 1.3e-2 sqrt(g d) all run long, at scattered single particles,
     // without decaying), against 1e-3 sqrt(g d); the level read by every gauge rises by
-    // 0.0077 dp per second of simulated time, to 0.32 dp at t = 42.8 s, against 0.1 dp. The
+    // 0.0074 dp per second of simulated time, to 0.32 dp at t = 42.8 s, against 0.1 dp. The
     // rise is not a change of the fluid's volume (the sum of m/rho falls by 0.014 % in 10 s,
     // -0.002 dp of level) but of the particle arrangement at the surface that the kernel-sum
     // gauge reads.
@@ -151,7 +151,10 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     // here and left open rather than asserted, so that the slow tier guards what holds.
     // Asserted instead, as regression bounds: the measured values plus half of them (the run
     // is deterministic; the margin covers changes that leave the physics alone, and a change
-    // that doubles the noise fails): speed below 4.7e-2 sqrt(g d), drift below 0.48 dp.
+    // that doubles the noise fails): speed below 5.0e-2 sqrt(g d), drift below 0.48 dp.
+    // (With the former default set-up, Wendland C2 and artificial viscosity 0.01: 3.1e-2
+    // sqrt(g d) and 0.32 dp; the laminar viscosity leaves the still water no noisier. The
+    // statements about the samples every 2000 steps and the volume were measured with it.)
     println!(
         "targets: speed below 1e-3 sqrt(g d): {}; level within 0.1 dp: {}",
         if vmax < 1e-3 * scale {
@@ -162,8 +165,8 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
         if worst < 0.1 { "met" } else { "NOT met" }
     );
     assert!(
-        vmax < 1.5 * 3.1e-2 * scale,
-        "max fluid speed {vmax:.3e} m/s = {:.3e} sqrt(g d) (measured 3.1e-2)",
+        vmax < 1.5 * 3.3e-2 * scale,
+        "max fluid speed {vmax:.3e} m/s = {:.3e} sqrt(g d) (measured 3.3e-2)",
         vmax / scale
     );
     assert!(
