@@ -203,8 +203,8 @@ impl<T: Real, const D: usize> CellList<T, D> {
     #[inline(always)]
     fn linear(&self, c: &[usize; D]) -> usize {
         let mut idx = 0;
-        for k in 0..D {
-            idx = idx * self.ncell[k] + c[k];
+        for (&ck, &n) in c.iter().zip(&self.ncell) {
+            idx = idx * n + ck;
         }
         idx
     }

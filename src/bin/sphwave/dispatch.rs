@@ -5,10 +5,11 @@
 //! - 2D: kernel {Wendland C2, cubic spline} x viscosity {laminar, artificial} x diffusion
 //!   {Fourtakas, Molteni-Colagrossi, none} x integrator {Symplectic, Verlet} (24), and
 //!   Wendland C4 with Symplectic x viscosity x diffusion (6);
-//! - 3D: Wendland C2 + Symplectic + Fourtakas, viscosity {laminar, artificial} (2);
+//! - 3D: Wendland C2 or C4 + Symplectic + Fourtakas, viscosity {laminar, artificial} (4; C4
+//!   so that the default case switched to 3D runs);
 //!
 //! each in f64, and in f32 (`numerics.precision`) the Wendland C2 + Symplectic ones (6 in 2D,
-//! 2 in 3D; [`f32_supported`](crate::validate::f32_supported)), 40 in all.
+//! 2 in 3D; [`f32_supported`](crate::validate::f32_supported)), 42 in all.
 //!
 //! Validation ([`crate::validate`]) rejects the other 3D combinations, and f32 in the
 //! combinations without an f32 build, naming the field.
@@ -118,19 +119,19 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
         };
     }
     macro_rules! three_d_in {
-        ($setup:expr, $t:ty) => {{
+        ($setup:expr, $k:ty, $t:ty) => {{
             let f = match plan.diff {
                 DiffName::Fourtakas(x) => Fourtakas::new(x).unwrap_or_default(),
                 _ => Fourtakas::default(),
             };
             match plan.visc {
-                ViscName::Laminar(nu) => r.run::<3, WendlandC2, _, Symplectic, _, $t>(
+                ViscName::Laminar(nu) => r.run::<3, $k, _, Symplectic, _, $t>(
                     plan,
                     $setup,
                     Laminar::new(nu).unwrap_or_default(),
                     f,
                 ),
-                ViscName::Artificial(a) => r.run::<3, WendlandC2, _, Symplectic, _, $t>(
+                ViscName::Artificial(a) => r.run::<3, $k, _, Symplectic, _, $t>(
                     plan,
                     $setup,
                     Artificial::new(a, 1.0).unwrap_or_default(),
@@ -141,10 +142,11 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
     }
     macro_rules! three_d {
         ($setup:expr) => {
-            if f32_build(plan) {
-                three_d_in!($setup, f32)
-            } else {
-                three_d_in!($setup, f64)
+            match (f32_build(plan), plan.kernel) {
+                (true, _) => three_d_in!($setup, WendlandC2, f32),
+                // Validation refuses the other kernels in 3D.
+                (false, KernelName::WendlandC4) => three_d_in!($setup, WendlandC4, f64),
+                (false, _) => three_d_in!($setup, WendlandC2, f64),
             }
         };
     }
@@ -198,6 +200,17 @@ mod tests {
     fn plan(text: &str) -> Plan {
         let case = crate::case::parse(text).unwrap();
         crate::validate::validate(&case, std::path::Path::new("."), None).unwrap()
+    }
+
+    #[test]
+    fn the_default_case_in_3d_keeps_its_kernel() {
+        let text = crate::case::DEFAULT_CASE
+            .replace("dimension = 2", "dimension = 3")
+            .replace("[tank]\n", "[tank]\nwidth = 0.2\n");
+        let (d, t, k, i) = dispatch(&plan(&text), Types);
+        assert_eq!((d, t), (3, "f64"));
+        assert!(k.ends_with("WendlandC4"), "{k}");
+        assert!(i.ends_with("Symplectic"), "{i}");
     }
 
     #[test]

@@ -353,15 +353,15 @@ fn apply<C: Clone>(p: &mut Problems, config: &mut C, f: impl FnOnce(C) -> Result
     }
 }
 
-/// Supported type combinations (see `dispatch.rs`): in 3D only Wendland C2 + Symplectic with
-/// Fourtakas diffusion; Wendland C4 with Symplectic only.
+/// Supported type combinations (see `dispatch.rs`): in 3D only Wendland C2 or C4 +
+/// Symplectic with Fourtakas diffusion; Wendland C4 with Symplectic only.
 fn check_combination(p: &mut Problems, dim: usize, plan: (KernelName, DiffName, IntegName)) {
     if dim == 2 && plan.0 == KernelName::WendlandC4 && plan.2 != IntegName::Symplectic {
         p.push("numerics.integrator: \"wendland_c4\" runs with \"symplectic\" only");
     }
     if dim == 3 {
-        if plan.0 != KernelName::WendlandC2 {
-            p.push("numerics.kernel: 3D cases support \"wendland_c2\" only");
+        if !matches!(plan.0, KernelName::WendlandC2 | KernelName::WendlandC4) {
+            p.push("numerics.kernel: 3D cases support \"wendland_c2\" and \"wendland_c4\" only");
         }
         if plan.2 != IntegName::Symplectic {
             p.push("numerics.integrator: 3D cases support \"symplectic\" only");
