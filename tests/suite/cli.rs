@@ -102,6 +102,46 @@ fn default_run_writes_files_and_a_json_summary() {
 }
 
 #[test]
+fn the_default_case_makes_the_measured_wave_along_the_tank() {
+    // The whole default run as a new user starts it (8 periods, the last 3 analysed; about
+    // 21 s on 2 cores). Measured heights over the target at 0.5 / 1 / 1.25 / 1.5 / 1.75
+    // wavelengths: 0.9875 / 0.9814 / 0.9805 / 0.9905 / 0.9660, phase errors +0.015 / +0.017 /
+    // +0.026 / +0.015 / -0.020 rad (docs/wave_decay.md, "The defaults"). Margins: 0.01 on the
+    // heights (the last change of the wall treatment moved them by up to 0.0015; 0.01 is
+    // several times that and a fifth of the 0.05-0.14 by which the former set-up,
+    // Wendland C2 with artificial viscosity, read lower) and 0.03 rad on the phases (the same
+    // change moved them by up to 0.002 rad; 0.03 is a sixth of the pi/18 target).
+    let out = tmp("default-full");
+    let o = sphwave(&["run", "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let measured = [
+        (0.5, 0.9875, 0.015),
+        (1.0, 0.9814, 0.017),
+        (1.25, 0.9805, 0.026),
+        (1.5, 0.9905, 0.015),
+        (1.75, 0.9660, -0.020),
+    ];
+    let gauges = v["gauges"].as_array().unwrap();
+    assert_eq!(gauges.len(), measured.len(), "{v}");
+    for (g, (x, amp, phase)) in gauges.iter().zip(measured) {
+        assert!(
+            (g["x_over_lambda"].as_f64().unwrap() - x).abs() < 1e-9,
+            "{g}"
+        );
+        let a = g["amp_ratio"].as_f64().unwrap();
+        assert!((a - amp).abs() < 0.01, "at {x} L: {a:.4} (measured {amp})");
+        let ph = g["phase_error_rad"].as_f64().unwrap();
+        assert!(
+            (ph - phase).abs() < 0.03,
+            "at {x} L: {ph:+.3} rad (measured {phase:+.3})"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn vtk_snapshot_reads_back_with_vtkio() {
     let out = tmp("vtk");
     let o = sphwave(&[
