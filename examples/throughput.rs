@@ -103,15 +103,7 @@ fn still_box<T: Real, const D: usize>(
 
 /// The default case of the `sphwave` command, run to t = 2 s (the paddle ramped up).
 fn default_tank() -> WaveTankDefault2d {
-    let tank = WaveTank::<2>::regular(0.04, 0.8)
-        .and_then(|t| t.depth(0.3))
-        .and_then(|t| t.dp(0.02))
-        .and_then(|t| t.coefh(1.3))
-        .and_then(|t| t.coefsound(10.0))
-        .and_then(|t| t.damping(2.0, 3.0, 10.0))
-        .and_then(|t| t.duration(6.4))
-        .expect("tank");
-    let mut scene = tank.build::<f64>().expect("scene");
+    let mut scene = WaveTank::<2>::default_case().build::<f64>().expect("scene");
     let mut s: WaveTankDefault2d = scene
         .solver_builder()
         .expect("builder")

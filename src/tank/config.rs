@@ -141,6 +141,32 @@ pub struct WaveTank<const D: usize> {
     pub(super) generation: Option<super::relaxation::RelaxationGeneration>,
 }
 
+impl WaveTank<2> {
+    /// The tank of the `sphwave` command's built-in default case (`cases/default.toml`): regular
+    /// waves H = 0.04 m, T = 0.8 s (first order, two-period ramp) from a piston in 0.3 m of
+    /// water, dp = 0.02 m, coefh 1.3, coefsound 10, a damping zone from 2 to 3 wavelengths with
+    /// beta 10, gauges at 0.5, 1, 1.25, 1.5 and 1.75 wavelengths, and the paddle signal of its
+    /// 8 periods plus one (7.2 s; lengthen it with [`WaveTank::duration`]). The numerics the
+    /// case runs it with are [`crate::solver::presets::WaveTankDefault`].
+    ///
+    /// ```
+    /// let tank = sphwave::tank::WaveTank::default_case();
+    /// let scene = tank.build::<f64>().unwrap();
+    /// assert_eq!(scene.gauges.len(), 5);
+    /// ```
+    pub fn default_case() -> Self {
+        Self::regular(0.04, 0.8)
+            .and_then(|t| t.depth(0.3))
+            .and_then(|t| t.dp(0.02))
+            .and_then(|t| t.coefh(1.3))
+            .and_then(|t| t.coefsound(10.0))
+            .and_then(|t| t.damping(2.0, 3.0, 10.0))
+            .and_then(|t| t.gauges(&[0.5, 1.0, 1.25, 1.5, 1.75]))
+            .and_then(|t| t.duration(7.2))
+            .expect("the default case's values lie within their ranges")
+    }
+}
+
 impl<const D: usize> WaveTank<D> {
     /// A tank for regular waves of height `height` (m) and period `period` (s), first order, with
     /// every other parameter at its default: depth = wavelength, `H/dp = 10`, coefh 1.3, coefsound

@@ -26,18 +26,7 @@ const PERIODS: f64 = 12.0;
 const ANALYSED: f64 = 6.0;
 
 fn run<K: Kernel, V: Viscosity + Default>(visc: V) -> DecayFit {
-    let tank = WaveTank::<2>::regular(0.04, 0.8)
-        .unwrap()
-        .depth(0.3)
-        .unwrap()
-        .dp(0.02)
-        .unwrap()
-        .coefsound(10.0)
-        .unwrap()
-        .damping(2.0, 3.0, 10.0)
-        .unwrap()
-        .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
-        .unwrap();
+    let tank = WaveTank::<2>::default_case();
     let mut scene = tank.duration(PERIODS * 0.8 + 1.0).unwrap().build().unwrap();
     let mut s: Solver<2, K, V, Symplectic, Fourtakas> = scene
         .solver_builder()

@@ -50,20 +50,7 @@ fn max_speed(s: &Default2d) -> f64 {
 fn still_water_in_the_default_tank_for_1e5_steps() {
     // The default case with its paddle signal replaced by a displacement of zero throughout.
     let still = MotionSeries::new(vec![0.0, 1e4], vec![0.0, 0.0]).unwrap();
-    let mut scene = WaveTank::<2>::regular(0.04, 0.8)
-        .unwrap()
-        .depth(0.3)
-        .unwrap()
-        .dp(0.02)
-        .unwrap()
-        .coefh(1.3)
-        .unwrap()
-        .coefsound(10.0)
-        .unwrap()
-        .damping(2.0, 3.0, 10.0)
-        .unwrap()
-        .gauges(&[0.5, 1.0, 1.25, 1.5, 1.75])
-        .unwrap()
+    let mut scene = WaveTank::<2>::default_case()
         .drive(Drive::Series(still))
         .build::<f64>()
         .unwrap();

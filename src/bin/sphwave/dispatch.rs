@@ -203,6 +203,14 @@ mod tests {
     }
 
     #[test]
+    fn the_default_case_is_the_library_default_tank() {
+        match plan(crate::case::DEFAULT_CASE).geometry {
+            Geometry::Tank2(t) => assert_eq!(t, WaveTank::<2>::default_case()),
+            _ => panic!("the default case is a 2D tank"),
+        }
+    }
+
+    #[test]
     fn the_default_case_in_3d_keeps_its_kernel() {
         let text = crate::case::DEFAULT_CASE
             .replace("dimension = 2", "dimension = 3")
