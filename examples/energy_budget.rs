@@ -4,7 +4,9 @@
 //! mDBC), and of the same tank in still water (the paddle held at rest), whose difference is
 //! what the wave itself costs.
 //!
-//! `cargo run --release --example energy_budget [-- --periods 8] [--c2-alpha 0.01] [--json]`
+//! `cargo run --release --example energy_budget [-- --periods 8] [--c2-alpha 0.01]
+//! [--local-reference] [--json]` (`--local-reference`: the Fourtakas term's hydrostatic
+//! difference about each particle's own state, `HydrostaticReference::Local`).
 //!
 //! Per run (J per metre of span): the change of the fluid's energy (kinetic + potential +
 //! elastic), each term's integrated power (the paddle and the other walls through pressure:
@@ -16,7 +18,7 @@
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::{Kernel, WendlandC2, WendlandC4};
-use sphwave::physics::{Artificial, Fourtakas, Laminar, Viscosity};
+use sphwave::physics::{Artificial, Fourtakas, HydrostaticReference, Laminar, Viscosity};
 use sphwave::solver::{Energy, EnergyRates, Solver};
 use sphwave::tank::{Drive, WaveTank};
 use sphwave::wave::MotionSeries;
@@ -31,6 +33,7 @@ struct Budget {
 
 fn run<K: Kernel, V: Viscosity + Default>(
     visc: V,
+    reference: HydrostaticReference,
     still: bool,
     end: f64,
 ) -> Result<Budget, Box<dyn std::error::Error>> {
@@ -45,7 +48,7 @@ fn run<K: Kernel, V: Viscosity + Default>(
     let mut s: Solver<2, K, V, Symplectic, Fourtakas> = scene
         .solver_builder()?
         .viscosity(visc)
-        .diffusion(Fourtakas::new(0.1)?)
+        .diffusion(Fourtakas::new(0.1)?.with_reference(reference))
         .build()?;
     let e0 = s.energy();
     let mut sum = EnergyRates::default();
@@ -98,14 +101,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .position(|a| a == "--c2-alpha")
         .and_then(|i| args.get(i + 1))
         .and_then(|s| s.parse().ok());
+    let r = if args.iter().any(|a| a == "--local-reference") {
+        HydrostaticReference::Local
+    } else {
+        HydrostaticReference::Surface
+    };
     let (wave, still) = match alpha {
         Some(a) => (
-            run::<WendlandC2, _>(Artificial::new(a, 1.0)?, false, end)?,
-            run::<WendlandC2, _>(Artificial::new(a, 1.0)?, true, end)?,
+            run::<WendlandC2, _>(Artificial::new(a, 1.0)?, r, false, end)?,
+            run::<WendlandC2, _>(Artificial::new(a, 1.0)?, r, true, end)?,
         ),
         None => (
-            run::<WendlandC4, _>(Laminar::new(1e-6)?, false, end)?,
-            run::<WendlandC4, _>(Laminar::new(1e-6)?, true, end)?,
+            run::<WendlandC4, _>(Laminar::new(1e-6)?, r, false, end)?,
+            run::<WendlandC4, _>(Laminar::new(1e-6)?, r, true, end)?,
         ),
     };
     let (fw, fs) = (fields(&wave), fields(&still));

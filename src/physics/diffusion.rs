@@ -44,10 +44,32 @@ pub struct MolteniColagrossi {
 
 /// Fourtakas et al. (2019), Comput. Fluids 190, with the hydrostatic correction:
 /// `D_a = -2 h delta c0 sum_b [(rho_b - rho_a) - rho_ab^H] (r_ab . grad W_ab)/(r_ab^2 + eta^2) m_b/rho_b`,
-/// `rho_ab^H = rho0 [(1 + rho0 g z_ab / B)^(1/gamma) - 1]`, `z_ab = z_a - z_b`.
+/// `z_ab = z_a - z_b`, where the hydrostatic density difference `rho_ab^H` is taken as
+/// [`HydrostaticReference`] says (at the free surface by default, as in the paper).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fourtakas {
     delta: f64,
+    reference: HydrostaticReference,
+}
+
+/// Where [`Fourtakas`] takes the hydrostatic density difference `rho_ab^H` it subtracts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum HydrostaticReference {
+    /// At the free surface, as Fourtakas et al. (2019), Comput. Fluids 190, and DualSPHysics:
+    /// `rho_ab^H = rho0 [(1 + rho0 g z_ab / B)^(1/gamma) - 1]`, the Tait density difference of
+    /// the pressure difference `rho0 g z_ab` about the state `(rho0, P = 0)`.
+    #[default]
+    Surface,
+    /// At particle a: `rho_ab^H = rho_a [(1 + rho_a g z_ab / (P_a + B))^(1/gamma) - 1]`, the
+    /// same Tait inversion about a's own state `(rho_a, P_a)` (inverting
+    /// `P_a + rho_a g z_ab = B [(rho_b / rho0)^gamma - 1]` for `rho_b`). The Tait fluid's
+    /// hydrostatic density gradient `rho^2 g / (gamma (P + B))` falls with depth as
+    /// `(rho / rho0)^(2 - gamma)`, so the surface reference overstates it at depth (by 5 % at
+    /// the bed of a 0.3 m tank at coefsound 10) and the term then keeps pushing density
+    /// downwards in still water; about a's own state the difference vanishes for any
+    /// hydrostatic column to first order in `z_ab`. The two agree at the surface. Measured in
+    /// docs/wave_decay.md ("The density diffusion in still water").
+    Local,
 }
 
 macro_rules! delta_ctor {
@@ -56,23 +78,54 @@ macro_rules! delta_ctor {
             /// With coefficient `delta` in `[0, 1]` (0.1 by default).
             pub fn new(delta: f64) -> Result<Self, ConfigError> {
                 require_in("diffusion.delta", delta, 0.0, 1.0)?;
-                Ok(Self { delta })
+                let mut d = Self::default();
+                d.delta = delta;
+                Ok(d)
             }
             /// The coefficient delta.
             pub fn delta(&self) -> f64 {
                 self.delta
             }
         }
-        impl Default for $t {
-            /// `delta = 0.1`.
-            fn default() -> Self {
-                Self { delta: 0.1 }
-            }
-        }
     };
 }
 delta_ctor!(MolteniColagrossi);
 delta_ctor!(Fourtakas);
+
+impl Default for MolteniColagrossi {
+    /// `delta = 0.1`.
+    fn default() -> Self {
+        Self { delta: 0.1 }
+    }
+}
+
+impl Default for Fourtakas {
+    /// `delta = 0.1`, the hydrostatic difference at the free surface.
+    fn default() -> Self {
+        Self {
+            delta: 0.1,
+            reference: HydrostaticReference::Surface,
+        }
+    }
+}
+
+impl Fourtakas {
+    /// The same term with the hydrostatic difference taken at `reference`.
+    ///
+    /// ```
+    /// use sphwave::physics::{Fourtakas, HydrostaticReference};
+    /// let f = Fourtakas::new(0.1).unwrap().with_reference(HydrostaticReference::Local);
+    /// assert_eq!(f.reference(), HydrostaticReference::Local);
+    /// assert_eq!(Fourtakas::default().reference(), HydrostaticReference::Surface);
+    /// ```
+    pub fn with_reference(self, reference: HydrostaticReference) -> Self {
+        Self { reference, ..self }
+    }
+    /// Where the hydrostatic difference is taken.
+    pub fn reference(&self) -> HydrostaticReference {
+        self.reference
+    }
+}
 
 impl DensityDiffusion for MolteniColagrossi {
     const NAME: &'static str = "Molteni-Colagrossi";
@@ -132,8 +185,13 @@ impl DensityDiffusion for Fourtakas {
     #[inline(always)]
     fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
-        let eps = env.hydro_coef * z_ab;
-        let rho_h = env.rho0 * pow_inv_gamma_minus_one(eps, env.inv_gamma);
+        // The state the Tait law is inverted about, and `d eps / d z_ab` there (both invariant
+        // over a's neighbours, so the choice is hoisted out of the pair loop).
+        let (rho_ref, coef) = match self.reference {
+            HydrostaticReference::Surface => (env.rho0, env.hydro_coef),
+            HydrostaticReference::Local => (p.rho_a, env.g * p.rho_a / (p.p_a + env.b)),
+        };
+        let rho_h = rho_ref * pow_inv_gamma_minus_one(coef * z_ab, env.inv_gamma);
         -T::lit(2.0 * self.delta)
             * env.h
             * env.c0
@@ -147,7 +205,71 @@ impl DensityDiffusion for Fourtakas {
 
 #[cfg(test)]
 mod tests {
-    use super::pow_inv_gamma_minus_one;
+    use super::{DensityDiffusion, Fourtakas, HydrostaticReference, pow_inv_gamma_minus_one};
+    use crate::physics::{Pair, PairEnv, Tait};
+
+    /// `(rho_b - rho_a) - rho_ab^H` for a at depth `za`, b at `zb`, in the exact hydrostatic
+    /// column of `eos` (the term is minus that residual times `2 delta h c0 ...`, here 1).
+    fn residual(eos: &Tait, g: f64, reference: HydrostaticReference, za: f64, zb: f64) -> f64 {
+        let rho = |depth: f64| eos.density(eos.hydrostatic_pressure(g, depth));
+        let (rho_a, rho_b) = (rho(za), rho(zb));
+        let env = PairEnv {
+            h: 1.0,
+            eta2: 0.0,
+            c0: 1.0,
+            rho0: eos.rho0(),
+            b: eos.b(),
+            gamma: eos.gamma(),
+            inv_gamma: 1.0 / eos.gamma(),
+            g,
+            hydro_coef: eos.rho0() * g / eos.b(),
+        };
+        let pair = Pair {
+            r2: 1.0,
+            vr: 0.0,
+            fac: 1.0,
+            rho_a,
+            p_a: eos.pressure(rho_a),
+            rho_b,
+            inv_rho_b: 1.0 / rho_b,
+            inv_r2_eta2: 1.0,
+            m_b: rho_b,
+            fluid_b: 1.0,
+        };
+        let f = Fourtakas::new(0.5).unwrap().with_reference(reference);
+        // Depths grow downwards, z_ab = z_a - z_b = depth_b - depth_a; with fac = 1 and
+        // r2 = 1 the term is minus the residual.
+        -f.drho(&pair, zb - za, &env)
+    }
+
+    #[test]
+    fn local_reference_balances_a_hydrostatic_column_at_depth() {
+        // The default tank: depth 0.3 m, coefsound 10, a pair 2h = 0.074 m apart vertically.
+        let g = 9.81;
+        let eos = Tait::water_coefsound(10.0, g, 0.3).unwrap();
+        let dz = 0.074;
+        let step = |za: f64| {
+            let rho = |d: f64| eos.density(eos.hydrostatic_pressure(g, d));
+            rho(za + dz) - rho(za)
+        };
+        for za in [0.0, 0.1, 0.226] {
+            let surface = residual(&eos, g, HydrostaticReference::Surface, za, za + dz);
+            let local = residual(&eos, g, HydrostaticReference::Local, za, za + dz);
+            let (s_rel, l_rel) = (surface / step(za), local / step(za));
+            // Relative to the pair's density step: the surface reference leaves +1.2e-3 at
+            // the surface (the column's curvature over the pair), -1.5e-2 at 0.1 m and
+            // -3.6e-2 at 0.226 m (the overstated gradient); the local one leaves the curvature
+            // alone, +1.22e-3 / +1.19e-3 / +1.17e-3 (bounded here by 1.3e-3, 7 % above the
+            // largest). The surface value at depth is bounded by two thirds of the smaller one.
+            assert!(l_rel.abs() < 1.3e-3, "local at {za}: {l_rel:e}");
+            if za > 0.05 {
+                assert!(s_rel < -1.0e-2, "surface at {za}: {s_rel:e}");
+            } else {
+                assert!((s_rel - l_rel).abs() < 1e-12, "{za}: {s_rel:e} {l_rel:e}");
+            }
+            eprintln!("depth {za}: surface {s_rel:e}, local {l_rel:e}");
+        }
+    }
 
     #[test]
     fn series_matches_powf() {

@@ -17,6 +17,8 @@ pub struct Pair<T: Real> {
     pub fac: T,
     /// Density of a (kg/m^3).
     pub rho_a: T,
+    /// Pressure of a (Pa).
+    pub p_a: T,
     /// Density of b (kg/m^3).
     pub rho_b: T,
     /// `1 / rho_b` (m^3/kg).

@@ -194,6 +194,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                         vr: vr_visc,
                         fac,
                         rho_a,
+                        p_a: pa,
                         rho_b,
                         inv_rho_b,
                         inv_r2_eta2: T::one() / (r2 + env.eta2),

@@ -541,6 +541,7 @@ fn fluid_pairs<
                 vr: vr_visc,
                 fac,
                 rho_a,
+                p_a: pa,
                 rho_b,
                 inv_rho_b,
                 inv_r2_eta2,

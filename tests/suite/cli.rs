@@ -296,6 +296,12 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
         ),
         (
             "numerics",
+            "diffusion_reference",
+            "\"bed\"",
+            &["numerics.diffusion_reference = \"bed\"", "\"local\""],
+        ),
+        (
+            "numerics",
             "shifting_surface",
             "\"tangential\"",
             &["numerics.shifting_surface: not used"],
@@ -1087,4 +1093,25 @@ fn a_run_with_relaxation_zones_makes_the_wave_at_the_zone_edge() {
     assert!((a - 1.0201).abs() < 0.02, "{g}");
     let ph = g["phase_error_rad"].as_f64().unwrap();
     assert!((ph + 0.022).abs() < 0.06, "{g}");
+}
+
+#[test]
+fn the_diffusion_reference_is_refused_without_the_fourtakas_term() {
+    let molteni = set(&default_case(), "numerics", "diffusion", "\"molteni\"");
+    assert_rejected(
+        "reference-molteni",
+        &set(&molteni, "numerics", "diffusion_reference", "\"local\""),
+        &["numerics.diffusion_reference: not used without numerics.diffusion = \"fourtakas\""],
+    );
+    let local = set(
+        &default_case(),
+        "numerics",
+        "diffusion_reference",
+        "\"local\"",
+    );
+    let dir = tmp("reference-local");
+    let p = write_case(&dir, &local);
+    let o = sphwave(&["validate", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
 }

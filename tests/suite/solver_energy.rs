@@ -5,15 +5,16 @@
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC4;
-use sphwave::physics::{Fourtakas, Laminar};
+use sphwave::physics::{Fourtakas, HydrostaticReference, Laminar};
 use sphwave::solver::{Energy, EnergyRates, Solver};
 use sphwave::tank::{Absorber, WaveTank};
 
 type Tank = Solver<2, WendlandC4, Laminar, Symplectic, Fourtakas>;
 
 /// The default case's wave (T 0.8 s, 0.3 m deep; H 0.04 m in the default case) in a tank closed 1.5 wavelengths
-/// from the paddle, at dp 0.03 (about 900 particles).
-fn solver(height: f64) -> Tank {
+/// from the paddle, at dp 0.03 (about 900 particles), with the Fourtakas term's hydrostatic
+/// difference taken at `reference`.
+fn solver(height: f64, reference: HydrostaticReference) -> Tank {
     let tank = WaveTank::<2>::regular(height, 0.8)
         .unwrap()
         .depth(0.3)
@@ -29,7 +30,7 @@ fn solver(height: f64) -> Tank {
         .solver_builder()
         .unwrap()
         .viscosity(Laminar::new(1e-6).unwrap())
-        .diffusion(Fourtakas::new(0.1).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap().with_reference(reference))
         .build()
         .unwrap()
 }
@@ -45,8 +46,8 @@ struct Budget {
     worst_work: f64,
 }
 
-fn budget(height: f64, t_end: f64) -> Budget {
-    let mut s = solver(height);
+fn budget(height: f64, t_end: f64, reference: HydrostaticReference) -> Budget {
+    let mut s = solver(height, reference);
     let e0 = s.energy();
     let mut rate = s.energy_rates().unwrap();
     let mut sum = EnergyRates::default();
@@ -62,7 +63,7 @@ fn budget(height: f64, t_end: f64) -> Budget {
     }
     let e1 = s.energy();
     println!(
-        "H = {height} m, {} steps: energy change {:.6e} J/m (kinetic {:.4e}, potential {:.4e}, \
+        "H = {height} m, {reference:?}, {} steps: energy change {:.6e} J/m (kinetic {:.4e}, potential {:.4e}, \
          elastic {:.4e}), integrated rates {:.6e}: {sum:?}; largest |pressure_form| \
          {worst_form:.3e}, largest pressure work {worst_work:.3e} W/m",
         s.stats().steps,
@@ -84,7 +85,7 @@ fn budget(height: f64, t_end: f64) -> Budget {
 #[test]
 fn integrated_rates_account_for_the_energy_change_in_a_closed_tank() {
     // Two periods: the paddle ramps up and the wave reaches the wall.
-    let b = budget(0.04, 1.6);
+    let b = budget(0.04, 1.6, HydrostaticReference::Surface);
     let paddle = b.sum.pressure_boundary;
     // Measured: the paddle's work 0.7817 J/m, the fluid's energy change 0.97697 J/m, the
     // integrated rates 0.97657 J/m (the density diffusion 0.1950, viscosity -1.0e-4).
@@ -112,7 +113,7 @@ fn integrated_rates_account_for_the_energy_change_in_a_closed_tank() {
     // reference is the surface's density gradient, the Tait fluid's is smaller at depth):
     // measured 0.2083 J/m against 0.1950 with the wave. Asserted within 20 % of the measured
     // value, so that a change of the diffusion's reference shows here.
-    let still = budget(1e-6, 1.6);
+    let still = budget(1e-6, 1.6, HydrostaticReference::Surface);
     assert!(
         (still.sum.diffusion / 0.2083 - 1.0).abs() < 0.2,
         "{:?}",
@@ -120,13 +121,24 @@ fn integrated_rates_account_for_the_energy_change_in_a_closed_tank() {
     );
     let residual = (still.e1.total() - still.e0.total()) - still.sum.total();
     assert!(residual.abs() < 1e-3 * paddle, "{residual}");
+    // About each particle's own state (`HydrostaticReference::Local`) the still water's
+    // diffusion input halves: measured 0.1015 J/m against 0.2083 with the surface's, and the
+    // fluid's energy change -0.034 J/m against +0.156. Bound 0.13 J/m: the measured value plus
+    // 28 %, still 0.08 J/m below the surface reference's.
+    let local = budget(1e-6, 1.6, HydrostaticReference::Local);
+    assert!(local.sum.diffusion < 0.13, "{:?}", local.sum);
+    let residual = (local.e1.total() - local.e0.total()) - local.sum.total();
+    assert!(residual.abs() < 1e-3 * paddle, "{residual}");
 }
 
 /// Asking for the energy rates between steps leaves the run bitwise as it was (positions,
 /// velocities, fluid densities after 400 steps).
 #[test]
 fn the_energy_rates_leave_the_run_unchanged() {
-    let (mut a, mut b) = (solver(0.04), solver(0.04));
+    let (mut a, mut b) = (
+        solver(0.04, HydrostaticReference::Surface),
+        solver(0.04, HydrostaticReference::Surface),
+    );
     for k in 0..400 {
         a.step().unwrap();
         b.step().unwrap();

@@ -8,14 +8,16 @@
 //! speed (below 1e-3 sqrt(g d)) and the level at every gauge (within 0.1 dp of its reading at
 //! t = 0). The measured values are stated at the assertions: the mass holds; the speed and the
 //! level do not meet their targets today (printed, and asserted only as regression bounds
-//! around today's values).
+//! around today's values). The soak runs twice: with the Fourtakas term's hydrostatic
+//! difference at the free surface (the default, as in DualSPHysics) and about each particle's
+//! own state (`HydrostaticReference::Local`).
 //!
-//! `cargo test --release --test suite tank_soak -- --ignored --nocapture` (10^5 steps, 42.8 s of
-//! simulated time: about 4 min of CPU, 2 min on two idle cores).
+//! `cargo test --release --test suite tank_soak -- --ignored --nocapture` (2 x 10^5 steps, 42.8 s
+//! of simulated time each: about 4 min of CPU per soak, 2 min on two idle cores).
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC4;
-use sphwave::physics::{Fourtakas, Laminar};
+use sphwave::physics::{Fourtakas, HydrostaticReference, Laminar};
 use sphwave::solver::Solver;
 use sphwave::tank::{Drive, WaveTank};
 use sphwave::wave::MotionSeries;
@@ -44,9 +46,16 @@ fn max_speed(s: &Default2d) -> f64 {
         .fold(0.0, f64::max)
 }
 
-#[test]
-#[ignore = "slow: 10^5 steps of the default tank"]
-fn still_water_in_the_default_tank_for_1e5_steps() {
+/// What a soak measured: the largest fluid speed over sqrt(g d), the largest level drift of any
+/// gauge (dp), and whether the targets are met.
+struct Soak {
+    speed: f64,
+    drift: f64,
+}
+
+/// 10^5 steps of the default tank in still water with the Fourtakas term's hydrostatic
+/// difference taken at `reference`; asserts the mass and the particle count.
+fn soak(reference: HydrostaticReference) -> Soak {
     // The default case with its paddle signal replaced by a displacement of zero throughout.
     let still = MotionSeries::new(vec![0.0, 1e4], vec![0.0, 0.0]).unwrap();
     let mut scene = WaveTank::<2>::default_case()
@@ -58,7 +67,7 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
         .solver_builder()
         .unwrap()
         .viscosity(Laminar::new(1e-6).unwrap())
-        .diffusion(Fourtakas::new(0.1).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap().with_reference(reference))
         .cfl(0.2)
         .build()
         .unwrap();
@@ -104,7 +113,7 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     let worst = drift.iter().copied().fold(0.0, f64::max);
     let st = s.stats();
     println!(
-        "soak: {} particles ({fluid0} fluid), {} steps to t = {:.2} s (dt {:.3e}..{:.3e} s), \
+        "soak ({reference:?}): {} particles ({fluid0} fluid), {} steps to t = {:.2} s (dt {:.3e}..{:.3e} s), \
          wall {:.0} s; max fluid speed {:.3e} m/s = {:.3e} sqrt(g d); level drift per gauge \
          {drift:.4?} dp, last reading {last:.4?} dp; fluid mass {} (initial {mass0})",
         s.particles().len(),
@@ -122,6 +131,25 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     // masses are constant), so no margin.
     assert!(mass_exact && fluid_mass(&s) == mass0);
     assert_eq!(s.particles().fluid_count(), fluid0);
+    println!(
+        "targets ({reference:?}): speed below 1e-3 sqrt(g d): {}; level within 0.1 dp: {}",
+        if vmax < 1e-3 * scale {
+            "met"
+        } else {
+            "NOT met"
+        },
+        if worst < 0.1 { "met" } else { "NOT met" }
+    );
+    Soak {
+        speed: vmax / scale,
+        drift: worst,
+    }
+}
+
+#[test]
+#[ignore = "slow: 10^5 steps of the default tank"]
+fn still_water_in_the_default_tank_for_1e5_steps() {
+    let r = soak(HydrostaticReference::Surface);
     // The targets, asserted as they are and not met by the solver today. Measured: the largest
     // fluid speed over the samples 5.7e-2 m/s = 3.3e-2 sqrt(g d) (sampled every 2000 steps it
     // stays between 1.6e-3 and 1.3e-2 sqrt(g d) all run long, at scattered single particles,
@@ -138,22 +166,35 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     // (With the former default set-up, Wendland C2 and artificial viscosity 0.01: 3.1e-2
     // sqrt(g d) and 0.32 dp; the laminar viscosity leaves the still water no noisier. The
     // statements about the samples every 2000 steps and the volume were measured with it.)
-    println!(
-        "targets: speed below 1e-3 sqrt(g d): {}; level within 0.1 dp: {}",
-        if vmax < 1e-3 * scale {
-            "met"
-        } else {
-            "NOT met"
-        },
-        if worst < 0.1 { "met" } else { "NOT met" }
+    assert!(
+        r.speed < 1.5 * 3.3e-2,
+        "max fluid speed {:.3e} sqrt(g d) (measured 3.3e-2)",
+        r.speed
     );
     assert!(
-        vmax < 1.5 * 3.3e-2 * scale,
-        "max fluid speed {vmax:.3e} m/s = {:.3e} sqrt(g d) (measured 3.3e-2)",
-        vmax / scale
+        r.drift < 1.5 * 0.32,
+        "level drift {:.4} dp (measured 0.32)",
+        r.drift
+    );
+}
+
+#[test]
+#[ignore = "slow: 10^5 steps of the default tank"]
+fn still_water_with_the_local_hydrostatic_reference() {
+    let r = soak(HydrostaticReference::Local);
+    // The same soak with the Fourtakas term's hydrostatic difference about each particle's
+    // own state: measured a largest fluid speed of 2.47e-2 sqrt(g d) (against 3.3e-2 with the
+    // surface's) and a level drift of 0.1000-0.1058 dp over the five gauges (against 0.32):
+    // a third of the drift, just short of the 0.1 dp target; the speed target is far off.
+    // Regression bounds as above, the measured values plus half of them.
+    assert!(
+        r.speed < 1.5 * 2.47e-2,
+        "max fluid speed {:.3e} sqrt(g d) (measured 2.47e-2)",
+        r.speed
     );
     assert!(
-        worst < 1.5 * 0.32,
-        "level drift {worst:.4} dp (measured 0.32)"
+        r.drift < 1.5 * 0.106,
+        "level drift {:.4} dp (measured 0.106)",
+        r.drift
     );
 }

@@ -217,6 +217,10 @@ pub struct NumericsSection {
     pub diffusion: String,
     /// Density diffusion delta.
     pub delta: Option<f64>,
+    /// Where the Fourtakas term takes its hydrostatic density difference: `surface` (default,
+    /// as Fourtakas et al. 2019 and DualSPHysics) or `local` (about each particle's own
+    /// density and pressure; see `sphwave::physics::HydrostaticReference`).
+    pub diffusion_reference: Option<String>,
     /// `symplectic` or `verlet`.
     pub integrator: String,
     /// Particle spacing (m); default `H / particles_per_height`.
@@ -258,6 +262,7 @@ impl Default for NumericsSection {
             alpha: None,
             diffusion: "fourtakas".into(),
             delta: None,
+            diffusion_reference: None,
             integrator: "symplectic".into(),
             dp: None,
             particles_per_height: None,

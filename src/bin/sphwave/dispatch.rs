@@ -60,12 +60,7 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
     macro_rules! with_diff {
         ($d:literal, $setup:expr, $k:ty, $i:ty, $t:ty, $v:expr) => {
             match plan.diff {
-                DiffName::Fourtakas(x) => r.run::<$d, $k, _, $i, _, $t>(
-                    plan,
-                    $setup,
-                    $v,
-                    Fourtakas::new(x).unwrap_or_default(),
-                ),
+                DiffName::Fourtakas(f) => r.run::<$d, $k, _, $i, _, $t>(plan, $setup, $v, f),
                 DiffName::Molteni(x) => r.run::<$d, $k, _, $i, _, $t>(
                     plan,
                     $setup,
@@ -121,7 +116,7 @@ pub fn dispatch<R: Runner>(plan: &Plan, r: R) -> R::Out {
     macro_rules! three_d_in {
         ($setup:expr, $k:ty, $t:ty) => {{
             let f = match plan.diff {
-                DiffName::Fourtakas(x) => Fourtakas::new(x).unwrap_or_default(),
+                DiffName::Fourtakas(f) => f,
                 _ => Fourtakas::default(),
             };
             match plan.visc {

@@ -32,6 +32,7 @@ const KEYS: &[&str] = &[
     "alpha",
     "nu",
     "delta",
+    "diffusion_reference",
     "precision",
     "pressure_gradient",
     "shifting",
@@ -94,6 +95,7 @@ fn set(c: &mut Case, key: &str, val: &str) -> Result<(), String> {
         "viscosity" => n.viscosity = val.into(),
         "diffusion" => n.diffusion = val.into(),
         "integrator" => n.integrator = val.into(),
+        "diffusion_reference" => n.diffusion_reference = Some(val.into()),
         "precision" => n.precision = Some(val.into()),
         "pressure_gradient" => n.pressure_gradient = Some(val.into()),
         "shifting" => {

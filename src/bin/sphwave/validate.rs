@@ -8,6 +8,7 @@ use sphwave::ConfigError;
 use sphwave::calibration::{FocusedGroup, Record};
 use sphwave::error::Num;
 use sphwave::kernel::{CubicSpline, WendlandC2, WendlandC4};
+use sphwave::physics::HydrostaticReference;
 use sphwave::scene::DamBreak;
 use sphwave::solver::{BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment};
 use sphwave::tank::{
@@ -42,8 +43,8 @@ pub enum ViscName {
 /// Density diffusion choice with its `delta`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DiffName {
-    /// Fourtakas et al. (2019).
-    Fourtakas(f64),
+    /// Fourtakas et al. (2019), with its delta and hydrostatic reference.
+    Fourtakas(sphwave::physics::Fourtakas),
     /// Molteni & Colagrossi (2009).
     Molteni(f64),
     /// None.
@@ -450,7 +451,22 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
             Some(DiffName::None)
         }
         Some(k) => match sphwave::physics::Fourtakas::new(delta) {
-            Ok(_) if k == "fourtakas" => Some(DiffName::Fourtakas(delta)),
+            Ok(f) if k == "fourtakas" => {
+                let reference = match n.diffusion_reference.as_deref() {
+                    None => Some(HydrostaticReference::Surface),
+                    Some(v) => choice(
+                        &mut p,
+                        "numerics.diffusion_reference",
+                        v,
+                        &["surface", "local"],
+                    )
+                    .map(|k| match k {
+                        "local" => HydrostaticReference::Local,
+                        _ => HydrostaticReference::Surface,
+                    }),
+                };
+                reference.map(|r| DiffName::Fourtakas(f.with_reference(r)))
+            }
             Ok(_) => Some(DiffName::Molteni(delta)),
             Err(e) => {
                 p.config(e);
@@ -459,6 +475,11 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         },
         None => None,
     };
+    p.unused(
+        "numerics.diffusion_reference",
+        n.diffusion_reference.is_some() && n.diffusion != "fourtakas",
+        "without numerics.diffusion = \"fourtakas\"",
+    );
     let integ = choice(
         &mut p,
         "numerics.integrator",
