@@ -883,7 +883,7 @@ fn a_beach_with_mdbc_warns_in_validate() {
         beach.contains("kind = \"beach\""),
         "the default case's absorber table moved"
     );
-    for (boundary, warns) in [("mdbc", true), ("dbc", false)] {
+    for (boundary, warns) in [("mdbc", true), ("dbc", false), ("mdbc_freeslip", false)] {
         let text = set(&beach, "numerics", "boundary", &format!("\"{boundary}\""));
         let case = write_case(&dir, &text);
         let o = sphwave(&["validate", case.to_str().unwrap(), "--json"]);

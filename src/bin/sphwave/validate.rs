@@ -657,8 +657,9 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         warnings.push(
             "tank.absorber.kind = \"beach\" with numerics.boundary = \"mdbc\": the mDBC \
              extrapolation can blow up at the beach's shoreline (a 1:10 beach at dp = 0.02 m \
-             stopped at t = 0.84 s, docs/speed_vs_error.md); numerics.boundary = \"dbc\" ran \
-             it to the end"
+             stopped at t = 0.84 s, docs/speed_vs_error.md); numerics.boundary = \
+             \"mdbc_freeslip\" (pressure cloning instead of the density gradient) or \"dbc\" \
+             ran it to the end"
                 .into(),
         );
     }
