@@ -46,16 +46,11 @@ fn max_speed(s: &Default2d) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// What a soak measured: the largest fluid speed over sqrt(g d), the largest level drift of any
-/// gauge (dp), and whether the targets are met.
-struct Soak {
-    speed: f64,
-    drift: f64,
-}
-
 /// 10^5 steps of the default tank in still water with the Fourtakas term's hydrostatic
-/// difference taken at `reference`; asserts the mass and the particle count.
-fn soak(reference: HydrostaticReference) -> Soak {
+/// difference taken at `reference`; asserts the mass and the particle count, and the
+/// regression bounds: the largest fluid speed below 1.5 `speed_measured` sqrt(g d) and the largest
+/// level drift of any gauge below 1.5 `drift_measured` dp (the measured values plus half of them).
+fn soak(reference: HydrostaticReference, speed_measured: f64, drift_measured: f64) {
     // The default case with its paddle signal replaced by a displacement of zero throughout.
     let still = MotionSeries::new(vec![0.0, 1e4], vec![0.0, 0.0]).unwrap();
     let mut scene = WaveTank::<2>::default_case()
@@ -140,17 +135,21 @@ fn soak(reference: HydrostaticReference) -> Soak {
         },
         if worst < 0.1 { "met" } else { "NOT met" }
     );
-    Soak {
-        speed: vmax / scale,
-        drift: worst,
-    }
+    assert!(
+        vmax < 1.5 * speed_measured * scale,
+        "max fluid speed {:.3e} sqrt(g d) (measured {speed_measured:.3e})",
+        vmax / scale
+    );
+    assert!(
+        worst < 1.5 * drift_measured,
+        "level drift {worst:.4} dp (measured {drift_measured})"
+    );
 }
 
 #[test]
 #[ignore = "slow: 10^5 steps of the default tank"]
 fn still_water_in_the_default_tank_for_1e5_steps() {
-    let r = soak(HydrostaticReference::Surface);
-    // The targets, asserted as they are and not met by the solver today. Measured: the largest
+    // The targets are not met by the solver today. Measured: the largest
     // fluid speed over the samples 5.7e-2 m/s = 3.3e-2 sqrt(g d) (sampled every 2000 steps it
     // stays between 1.6e-3 and 1.3e-2 sqrt(g d) all run long, at scattered single particles,
     // without decaying), against 1e-3 sqrt(g d); the level read by every gauge rises by
@@ -166,35 +165,16 @@ fn still_water_in_the_default_tank_for_1e5_steps() {
     // (With the former default set-up, Wendland C2 and artificial viscosity 0.01: 3.1e-2
     // sqrt(g d) and 0.32 dp; the laminar viscosity leaves the still water no noisier. The
     // statements about the samples every 2000 steps and the volume were measured with it.)
-    assert!(
-        r.speed < 1.5 * 3.3e-2,
-        "max fluid speed {:.3e} sqrt(g d) (measured 3.3e-2)",
-        r.speed
-    );
-    assert!(
-        r.drift < 1.5 * 0.32,
-        "level drift {:.4} dp (measured 0.32)",
-        r.drift
-    );
+    soak(HydrostaticReference::Surface, 3.3e-2, 0.32);
 }
 
 #[test]
 #[ignore = "slow: 10^5 steps of the default tank"]
 fn still_water_with_the_local_hydrostatic_reference() {
-    let r = soak(HydrostaticReference::Local);
     // The same soak with the Fourtakas term's hydrostatic difference about each particle's
     // own state: measured a largest fluid speed of 2.47e-2 sqrt(g d) (against 3.3e-2 with the
     // surface's) and a level drift of 0.1000-0.1058 dp over the five gauges (against 0.32):
     // a third of the drift, just short of the 0.1 dp target; the speed target is far off.
     // Regression bounds as above, the measured values plus half of them.
-    assert!(
-        r.speed < 1.5 * 2.47e-2,
-        "max fluid speed {:.3e} sqrt(g d) (measured 2.47e-2)",
-        r.speed
-    );
-    assert!(
-        r.drift < 1.5 * 0.106,
-        "level drift {:.4} dp (measured 0.106)",
-        r.drift
-    );
+    soak(HydrostaticReference::Local, 2.47e-2, 0.106);
 }

@@ -329,6 +329,23 @@ pub fn rename(e: ConfigError) -> ConfigError {
     }
 }
 
+/// The item named by `value` in `allowed` (`default` when the key is absent); an unknown
+/// name is a problem naming `path` and the allowed names (see [`choice`]).
+fn named<T: Copy>(
+    p: &mut Problems,
+    path: &str,
+    value: Option<&str>,
+    default: T,
+    allowed: &[(&'static str, T)],
+) -> Option<T> {
+    let Some(v) = value else {
+        return Some(default);
+    };
+    let names: Vec<&str> = allowed.iter().map(|(name, _)| *name).collect();
+    let k = choice(p, path, v, &names)?;
+    allowed.iter().find(|(name, _)| *name == k).map(|(_, t)| *t)
+}
+
 fn choice<'a>(p: &mut Problems, path: &str, v: &'a str, allowed: &[&'a str]) -> Option<&'a str> {
     if allowed.contains(&v) {
         Some(v)
@@ -451,22 +468,17 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
             Some(DiffName::None)
         }
         Some(k) => match sphwave::physics::Fourtakas::new(delta) {
-            Ok(f) if k == "fourtakas" => {
-                let reference = match n.diffusion_reference.as_deref() {
-                    None => Some(HydrostaticReference::Surface),
-                    Some(v) => choice(
-                        &mut p,
-                        "numerics.diffusion_reference",
-                        v,
-                        &["surface", "local"],
-                    )
-                    .map(|k| match k {
-                        "local" => HydrostaticReference::Local,
-                        _ => HydrostaticReference::Surface,
-                    }),
-                };
-                reference.map(|r| DiffName::Fourtakas(f.with_reference(r)))
-            }
+            Ok(f) if k == "fourtakas" => named(
+                &mut p,
+                "numerics.diffusion_reference",
+                n.diffusion_reference.as_deref(),
+                HydrostaticReference::Surface,
+                &[
+                    ("surface", HydrostaticReference::Surface),
+                    ("local", HydrostaticReference::Local),
+                ],
+            )
+            .map(|r| DiffName::Fourtakas(f.with_reference(r))),
             Ok(_) => Some(DiffName::Molteni(delta)),
             Err(e) => {
                 p.config(e);
@@ -502,19 +514,16 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         "mdbc_freeslip" => BoundaryMethod::Mdbc(Slip::FreeSlip),
         _ => BoundaryMethod::Mdbc(Slip::NoSlip),
     });
-    let pressure_gradient = match n.pressure_gradient.as_deref() {
-        None => Some(PressureGradient::Conservative),
-        Some(v) => choice(
-            &mut p,
-            "numerics.pressure_gradient",
-            v,
-            &["conservative", "corrected"],
-        )
-        .map(|k| match k {
-            "corrected" => PressureGradient::Corrected,
-            _ => PressureGradient::Conservative,
-        }),
-    };
+    let pressure_gradient = named(
+        &mut p,
+        "numerics.pressure_gradient",
+        n.pressure_gradient.as_deref(),
+        PressureGradient::Conservative,
+        &[
+            ("conservative", PressureGradient::Conservative),
+            ("corrected", PressureGradient::Corrected),
+        ],
+    );
     let precision = match n.precision.as_deref() {
         None => Some(DEFAULT_PRECISION),
         Some(v) => choice(&mut p, "numerics.precision", v, &["f32", "f64"]).map(|k| match k {
@@ -664,19 +673,16 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         );
     }
     let (height, period, depth, dp, regular) = info;
-    let surface = match n.shifting_surface.as_deref() {
-        None => Some(SurfaceTreatment::Scaled),
-        Some(v) => choice(
-            &mut p,
-            "numerics.shifting_surface",
-            v,
-            &["scaled", "tangential"],
-        )
-        .map(|k| match k {
-            "tangential" => SurfaceTreatment::Tangential,
-            _ => SurfaceTreatment::Scaled,
-        }),
-    };
+    let surface = named(
+        &mut p,
+        "numerics.shifting_surface",
+        n.shifting_surface.as_deref(),
+        SurfaceTreatment::Scaled,
+        &[
+            ("scaled", SurfaceTreatment::Scaled),
+            ("tangential", SurfaceTreatment::Tangential),
+        ],
+    );
     let shifting = if n.shifting && dp > 0.0 {
         match Shifting::new(dp).and_then(|s| match n.shifting_coefficient {
             Some(c) => s.with_coefficient(c),
