@@ -150,19 +150,29 @@ pub const FOURTAKAS_MAX_EPS: f64 = 0.05;
 /// falls as `1 / c0^2`).
 pub const FOURTAKAS_EPS_FIELD: &str = "diffusion (Fourtakas): rho0 g (2h) / B";
 
-/// `(1 + eps)^(1/gamma) - 1` by its binomial series to `eps^5`, for `|eps| <=`
-/// [`FOURTAKAS_MAX_EPS`]. A weakly compressible fluid has `eps = rho0 g z_ab / B ~ 1e-3` at
-/// `|z_ab| <= 2h`; the truncation error (the `eps^6` term, coefficient 0.017 for gamma = 7) is
-/// about `0.12 eps^5` relative to the result: `4e-8` at the limit, `1e-16` at `eps = 1e-3`.
-/// The series replaces a `powf` per pair (a fifth of the step time, and a call that keeps the
-/// pair loop from vectorising); the solver builder checks the limit.
-#[inline(always)]
-fn pow_inv_gamma_minus_one<T: Real>(eps: T, ig: T) -> T {
+/// The coefficients `[c2, c3, c4, c5]` of `eps^2 .. eps^5` in the binomial series of
+/// `(1 + eps)^ig - 1` (`ig = 1 / gamma`): `c_k = ig (ig - 1) .. (ig - k + 1) / k!`, each from
+/// the one before. [`PairEnv::new`](crate::physics::PairEnv::new) computes them once per
+/// solver.
+pub fn binomial_series<T: Real>(ig: T) -> [T; 4] {
     let one = T::one();
     let c2 = ig * (ig - one) * T::lit(0.5);
     let c3 = c2 * (ig - T::lit(2.0)) / T::lit(3.0);
     let c4 = c3 * (ig - T::lit(3.0)) * T::lit(0.25);
     let c5 = c4 * (ig - T::lit(4.0)) * T::lit(0.2);
+    [c2, c3, c4, c5]
+}
+
+/// `(1 + eps)^(1/gamma) - 1` by its binomial series to `eps^5`, for `|eps| <=`
+/// [`FOURTAKAS_MAX_EPS`], with `ig = 1 / gamma` and `c` from [`binomial_series`]. A weakly
+/// compressible fluid has `eps = rho0 g z_ab / B ~ 1e-3` at `|z_ab| <= 2h`; the truncation
+/// error (the `eps^6` term, coefficient 0.017 for gamma = 7) is about `0.12 eps^5` relative to
+/// the result: `4e-8` at the limit, `1e-16` at `eps = 1e-3`. The series replaces a `powf` per
+/// pair (a fifth of the step time, and a call that keeps the pair loop from vectorising); the
+/// solver builder checks the limit.
+#[inline(always)]
+fn pow_inv_gamma_minus_one<T: Real>(eps: T, ig: T, c: &[T; 4]) -> T {
+    let [c2, c3, c4, c5] = *c;
     eps * (ig + eps * (c2 + eps * (c3 + eps * (c4 + eps * c5))))
 }
 
@@ -191,7 +201,8 @@ impl DensityDiffusion for Fourtakas {
             HydrostaticReference::Surface => (env.rho0, env.hydro_coef),
             HydrostaticReference::Local => (p.rho_a, env.g * p.rho_a / (p.p_a + env.b)),
         };
-        let rho_h = rho_ref * pow_inv_gamma_minus_one(coef * z_ab, env.inv_gamma);
+        let rho_h =
+            rho_ref * pow_inv_gamma_minus_one(coef * z_ab, env.inv_gamma, &env.hydro_series);
         -T::lit(2.0 * self.delta)
             * env.h
             * env.c0
@@ -205,7 +216,9 @@ impl DensityDiffusion for Fourtakas {
 
 #[cfg(test)]
 mod tests {
-    use super::{DensityDiffusion, Fourtakas, HydrostaticReference, pow_inv_gamma_minus_one};
+    use super::{
+        DensityDiffusion, Fourtakas, HydrostaticReference, binomial_series, pow_inv_gamma_minus_one,
+    };
     use crate::physics::{Pair, PairEnv, Tait};
 
     /// `(rho_b - rho_a) - rho_ab^H` for a at depth `za`, b at `zb`, in the exact hydrostatic
@@ -213,16 +226,9 @@ mod tests {
     fn residual(eos: &Tait, g: f64, reference: HydrostaticReference, za: f64, zb: f64) -> f64 {
         let rho = |depth: f64| eos.density(eos.hydrostatic_pressure(g, depth));
         let (rho_a, rho_b) = (rho(za), rho(zb));
-        let env = PairEnv {
-            h: 1.0,
+        let env = PairEnv::<f64> {
             eta2: 0.0,
-            c0: 1.0,
-            rho0: eos.rho0(),
-            b: eos.b(),
-            gamma: eos.gamma(),
-            inv_gamma: 1.0 / eos.gamma(),
-            g,
-            hydro_coef: eos.rho0() * g / eos.b(),
+            ..PairEnv::new(1.0, 1.0, eos.rho0(), eos.b(), eos.gamma(), g)
         };
         let pair = Pair {
             r2: 1.0,
@@ -276,7 +282,7 @@ mod tests {
         let ig = 1.0 / 7.0;
         for &e in &[-0.05, -0.0199, -1e-3, -1e-6, 0.0, 1e-6, 1e-3, 0.0199, 0.05] {
             let want = (1.0f64 + e).powf(ig) - 1.0;
-            let got = pow_inv_gamma_minus_one(e, ig);
+            let got = pow_inv_gamma_minus_one(e, ig, &binomial_series(ig));
             assert!(
                 (got - want).abs() <= 5e-8 * want.abs() + 1e-16,
                 "{e}: {got} vs {want}"

@@ -15,7 +15,7 @@ mod viscosity;
 pub use continuity::continuity;
 pub use diffusion::{
     DensityDiffusion, FOURTAKAS_EPS_FIELD, FOURTAKAS_MAX_EPS, Fourtakas, HydrostaticReference,
-    MolteniColagrossi, NoDiffusion,
+    MolteniColagrossi, NoDiffusion, binomial_series,
 };
 pub use eos::{Tait, WATER_GAMMA, WATER_RHO0};
 pub use pair::{Pair, PairEnv};

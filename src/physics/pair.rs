@@ -53,4 +53,30 @@ pub struct PairEnv<T: Real> {
     pub g: T,
     /// `rho0 |g| / B` (1/m), the hydrostatic coefficient of the Fourtakas term.
     pub hydro_coef: T,
+    /// `[c2, c3, c4, c5]`, the coefficients of `eps^2 .. eps^5` in the binomial series of
+    /// `(1 + eps)^(1/gamma) - 1` that the Fourtakas term evaluates per pair
+    /// ([`crate::physics::binomial_series`]); computed once here, not per particle.
+    pub hydro_series: [T; 4],
+}
+
+impl<T: Real> PairEnv<T> {
+    /// The constants of a pass from the smoothing length `h`, speed of sound `c0`, reference
+    /// density `rho0`, Tait stiffness `b` and exponent `gamma`, and `|g|`: `eta^2 = 0.01 h^2`,
+    /// `1 / gamma`, `rho0 |g| / B` (computed in f64, then rounded to `T`) and the series
+    /// coefficients (in `T`, from the rounded `1 / gamma`).
+    pub fn new(h: f64, c0: f64, rho0: f64, b: f64, gamma: f64, g: f64) -> Self {
+        let inv_gamma = T::lit(1.0 / gamma);
+        Self {
+            h: T::lit(h),
+            eta2: T::lit(0.01 * h * h),
+            c0: T::lit(c0),
+            rho0: T::lit(rho0),
+            b: T::lit(b),
+            gamma: T::lit(gamma),
+            inv_gamma,
+            g: T::lit(g),
+            hydro_coef: T::lit(rho0 * g / b),
+            hydro_series: crate::physics::binomial_series(inv_gamma),
+        }
+    }
 }

@@ -266,17 +266,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     fn env64(&self) -> PairEnv<f64> {
         let g_abs = self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
         let rho0 = self.eos.rho0();
-        PairEnv::<f64> {
-            h: self.h,
-            eta2: 0.01 * self.h * self.h,
-            c0: self.eos.c0(),
-            rho0,
-            b: self.eos.b(),
-            gamma: self.eos.gamma(),
-            inv_gamma: 1.0 / self.eos.gamma(),
-            g: g_abs,
-            hydro_coef: rho0 * g_abs / self.eos.b(),
-        }
+        let e = &self.eos;
+        PairEnv::new(self.h, e.c0(), rho0, e.b(), e.gamma(), g_abs)
     }
 
     /// Validates and builds the solver ([`SolverBuilder::check`], then the particles).
@@ -363,17 +354,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         let list = NeighbourList::new(rc, rl, &domain);
         let ghosts = NeighbourList::new(rc, rl, &domain);
         let g_abs = self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
-        let env = PairEnv {
-            h: T::lit(self.h),
-            eta2: T::lit(0.01 * self.h * self.h),
-            c0: T::lit(self.eos.c0()),
-            rho0: T::lit(rho0),
-            b: T::lit(self.eos.b()),
-            gamma: T::lit(self.eos.gamma()),
-            inv_gamma: T::lit(1.0 / self.eos.gamma()),
-            g: T::lit(g_abs),
-            hydro_coef: T::lit(rho0 * g_abs / self.eos.b()),
-        };
+        let e = &self.eos;
+        let env = PairEnv::<T>::new(self.h, e.c0(), rho0, e.b(), e.gamma(), g_abs);
         let mut particles = self.particles;
         // The particle spacing from the mean fluid particle volume m / rho0.
         let (vol, nf) = (0..n)

@@ -23,11 +23,11 @@
 //! compares the replay's accelerations with the loop's.
 
 use super::Solver;
-use super::interaction::{record_len, separation};
+use super::interaction::{pair_of, record_len, separation};
 use crate::error::SimulationError;
 use crate::integrator::Integrator;
 use crate::kernel::Kernel;
-use crate::physics::{DensityDiffusion, Pair, Viscosity, continuity, symmetric_pressure};
+use crate::physics::{DensityDiffusion, Viscosity, continuity, symmetric_pressure};
 use crate::real::Real;
 use rayon::prelude::*;
 
@@ -184,23 +184,10 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                         v_visc[k] = own[D + k] - visc_vel.map_or(rb[D + k], |vt| vt[b][k]);
                         vr_visc += v_visc[k] * r[k];
                     }
-                    let (rho_b, pb, m_b, mask) =
-                        (rb[2 * D], rb[2 * D + 1], rb[2 * D + 2], rb[2 * D + 3]);
                     let fac = kernel.grad_factor(r2.sqrt());
-                    let inv_rho_b = T::one() / rho_b;
-                    let mfb = m_b * fac * inv_rho_b;
-                    let pair = Pair {
-                        r2,
-                        vr: vr_visc,
-                        fac,
-                        rho_a,
-                        p_a: pa,
-                        rho_b,
-                        inv_rho_b,
-                        inv_r2_eta2: T::one() / (r2 + env.eta2),
-                        m_b,
-                        fluid_b: mask,
-                    };
+                    let pair = pair_of::<T, D>(own, rb, r2, vr_visc, fac, env.eta2);
+                    let (pb, mask) = (rb[2 * D + 1], pair.fluid_b);
+                    let mfb = pair.m_b * fac * pair.inv_rho_b;
                     let (x, y) = visc.coefficients(&pair, env);
                     let c_p = -symmetric_pressure(mfb, pa, pb, inv_rho_a);
                     let (mut w_p, mut w_v) = (T::zero(), T::zero());

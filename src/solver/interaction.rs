@@ -451,6 +451,35 @@ pub(crate) fn separation<T: Real, const D: usize>(
     (r, r2)
 }
 
+/// The [`Pair`] that the viscosity and diffusion terms read, of particle `a` (record `own`)
+/// and neighbour `b` (record `rb`, see [`pack_records`]): `r2 = |r_ab|^2`, `vr_visc` the
+/// `v_ab . r_ab` of the velocities the viscous term sees, `fac` the kernel-gradient factor.
+/// One construction for the fused loop and the energy replay (`solver/energy.rs`), so the
+/// two evaluate the same expressions in the same order.
+#[inline(always)]
+pub(crate) fn pair_of<T: Real, const D: usize>(
+    own: &[T],
+    rb: &[T],
+    r2: T,
+    vr_visc: T,
+    fac: T,
+    eta2: T,
+) -> Pair<T> {
+    let rho_b = rb[2 * D];
+    Pair {
+        r2,
+        vr: vr_visc,
+        fac,
+        rho_a: own[2 * D],
+        p_a: own[2 * D + 1],
+        rho_b,
+        inv_rho_b: T::one() / rho_b,
+        inv_r2_eta2: T::one() / (r2 + eta2),
+        m_b: rb[2 * D + 2],
+        fluid_b: rb[2 * D + 3],
+    }
+}
+
 /// The geometry of candidate `i` seen from `own`: `r_ab` on the minimum image, `|r_ab|^2`,
 /// and 1 inside the support / 0 beyond it or in the padding (`i >= len`).
 #[inline(always)]
@@ -529,25 +558,10 @@ fn fluid_pairs<
             } else {
                 (v_ab, vr)
             };
-            let rho_b = rb[2 * D];
-            let m_b = rb[2 * D + 2];
-            let mask = rb[2 * D + 3];
             let fac = inside * kernel.grad_factor(r2.sqrt());
-            let inv_r2_eta2 = T::one() / (r2 + env.eta2);
-            let inv_rho_b = T::one() / rho_b;
-            let mfb = m_b * fac * inv_rho_b;
-            let pair = Pair {
-                r2,
-                vr: vr_visc,
-                fac,
-                rho_a,
-                p_a: pa,
-                rho_b,
-                inv_rho_b,
-                inv_r2_eta2,
-                m_b,
-                fluid_b: mask,
-            };
+            let pair = pair_of::<T, D>(own, rb, r2, vr_visc, fac, env.eta2);
+            let (mask, inv_r2_eta2) = (pair.fluid_b, pair.inv_r2_eta2);
+            let mfb = pair.m_b * fac * pair.inv_rho_b;
             let (x, y) = visc.coefficients(&pair, env);
             let pb = rb[2 * D + 1];
             if NC {

@@ -64,8 +64,9 @@ pub enum Command {
         /// Case file (TOML); required unless --collect.
         case: Option<PathBuf>,
         /// `KEY=V1,V2,...` with KEY one of dp, coefh, coefsound, cfl, T (period), H (height),
-        /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta, precision,
-        /// pressure_gradient, shifting (true, false), absorber (damping, beach, relaxation,
+        /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta,
+        /// diffusion_reference, precision, pressure_gradient, shifting (true, false), absorber
+        /// (damping, beach, relaxation,
         /// none: the new absorber begins where the case's began); repeatable.
         #[arg(long)]
         vary: Vec<String>,
