@@ -322,6 +322,9 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
 ) -> ParticleRates<T, D> {
     let s = record_len(D);
     let own = &c.rec[a * s..(a + 1) * s];
+    // Here rather than in `fluid_pairs`: the division's latency then overlaps the batch copy
+    // instead of holding up the first chunk of pairs.
+    let inv_rho_a = T::one() / own[2 * D];
     let mut sums = Sums::<T, D>::new();
     let mut nbrs = c.list.neighbours(a);
     loop {
@@ -357,18 +360,18 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         if c.kind[a].is_fluid() {
             let sm = &mut sums;
             match (c.visc_vel.is_some(), c.corrected) {
-                (false, false) => {
-                    fluid_pairs::<T, K, V, F, D, false, false>(c, batch, padded, len, own, sm)
-                }
-                (true, false) => {
-                    fluid_pairs::<T, K, V, F, D, true, false>(c, batch, padded, len, own, sm)
-                }
-                (false, true) => {
-                    fluid_pairs::<T, K, V, F, D, false, true>(c, batch, padded, len, own, sm)
-                }
-                (true, true) => {
-                    fluid_pairs::<T, K, V, F, D, true, true>(c, batch, padded, len, own, sm)
-                }
+                (false, false) => fluid_pairs::<T, K, V, F, D, false, false>(
+                    c, batch, padded, len, own, inv_rho_a, sm,
+                ),
+                (true, false) => fluid_pairs::<T, K, V, F, D, true, false>(
+                    c, batch, padded, len, own, inv_rho_a, sm,
+                ),
+                (false, true) => fluid_pairs::<T, K, V, F, D, false, true>(
+                    c, batch, padded, len, own, inv_rho_a, sm,
+                ),
+                (true, true) => fluid_pairs::<T, K, V, F, D, true, true>(
+                    c, batch, padded, len, own, inv_rho_a, sm,
+                ),
             }
         } else {
             boundary_pairs(c, batch, padded, len, own, &mut sums);
@@ -518,12 +521,12 @@ fn fluid_pairs<
     padded: usize,
     len: usize,
     own: &[T],
+    inv_rho_a: T,
     sums: &mut Sums<T, D>,
 ) {
     let s = record_len(D);
     let (kernel, visc, diff, env) = (c.kernel, c.visc, c.diff, c.env);
     let rho_a = own[2 * D];
-    let inv_rho_a = T::one() / rho_a;
     let pa = own[2 * D + 1];
     let mut s_acc = sums.acc;
     let mut s_drho = sums.drho;
