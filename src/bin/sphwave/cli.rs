@@ -66,8 +66,8 @@ pub enum Command {
         /// `KEY=V1,V2,...` with KEY one of dp, coefh, coefsound, cfl, T (period), H (height),
         /// depth, kernel, viscosity, diffusion, integrator, alpha, nu, delta,
         /// diffusion_reference, precision, pressure_gradient, shifting (true, false), absorber
-        /// (damping, beach, relaxation,
-        /// none: the new absorber begins where the case's began); repeatable.
+        /// (damping, beach, relaxation, none: the new absorber begins where the case's began);
+        /// repeatable.
         #[arg(long)]
         vary: Vec<String>,
         /// Instead of the cartesian product: the case as it is, then each value of each
