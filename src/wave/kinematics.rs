@@ -85,12 +85,16 @@ impl WaveKinematics for LinearSea {
         let h = self.depth();
         let z = z.max(-h);
         let (mut u, mut w) = (0.0, 0.0);
-        for (c, &k) in self.components().iter().zip(self.wavenumbers()) {
-            let (ch, sh) = profiles(k, h, z);
-            let th = c.omega() * t + c.phase - k * (x - self.x_ref());
-            let aw = c.amplitude * c.omega();
-            u += aw * ch * th.cos();
-            w -= aw * sh * th.sin();
+        let (zh, xr) = (z + h, x - self.x_ref());
+        for m in self.modes() {
+            // `profiles` with the component's constants taken from the sea.
+            let e = (m.k * z).exp();
+            let b = (m.minus_2k * zh).exp();
+            let s = -(m.minus_2k * zh).exp_m1();
+            let (ch, sh) = (e * (1.0 + b) / m.d, e * s / m.d);
+            let th = m.omega * t + m.phase - m.k * xr;
+            u += m.a_omega * ch * th.cos();
+            w -= m.a_omega * sh * th.sin();
         }
         (u, w)
     }
@@ -98,26 +102,18 @@ impl WaveKinematics for LinearSea {
         LinearSea::elevation(self, x, t)
     }
     fn drift(&self, z: f64, _t: f64) -> f64 {
+        // `drift_profile` with the component's constants taken from the sea.
         let h = self.depth();
-        self.components()
+        let z = z.max(-h);
+        let zh = z + h;
+        self.modes()
             .iter()
-            .zip(self.wavenumbers())
-            .map(|(c, &k)| drift_profile(c.amplitude, c.omega(), k, h, z))
+            .map(|m| m.drift * (m.two_k * z).exp() * (1.0 + (m.minus_4k * zh).exp()) / m.d2)
             .sum()
     }
     fn depth(&self) -> f64 {
         LinearSea::depth(self)
     }
-}
-
-/// `(cosh(k(z+h)) / sinh(kh), sinh(k(z+h)) / sinh(kh))` for wavenumber `k` (1/m), overflow-free
-/// (as [`super::airy`]).
-fn profiles(k: f64, h: f64, z: f64) -> (f64, f64) {
-    let e = (k * z).exp();
-    let b = (-2.0 * k * (z + h)).exp();
-    let d = -(-2.0 * k * h).exp_m1();
-    let s = -(-2.0 * k * (z + h)).exp_m1();
-    (e * (1.0 + b) / d, e * s / d)
 }
 
 /// A wave field switched on and off by the ramp of a paddle signal ([`PaddleConfig::ramp`]:
@@ -171,6 +167,60 @@ mod tests {
 
     fn wave() -> LinearWave {
         LinearWave::from_period(0.8, 0.3, G).unwrap()
+    }
+
+    /// `(cosh(k(z+h)) / sinh(kh), sinh(k(z+h)) / sinh(kh))` for wavenumber `k` (1/m), overflow-free
+    /// (as [`super::airy`]).
+    fn profiles(k: f64, h: f64, z: f64) -> (f64, f64) {
+        let e = (k * z).exp();
+        let b = (-2.0 * k * (z + h)).exp();
+        let d = -(-2.0 * k * h).exp_m1();
+        let s = -(-2.0 * k * (z + h)).exp_m1();
+        (e * (1.0 + b) / d, e * s / d)
+    }
+
+    /// The velocity and drift of a sea from its cached per-component constants, bit for bit
+    /// those of the formulas evaluated from the components (the form the constants were taken
+    /// from): the cache changes the cost, never a result.
+    #[test]
+    fn a_sea_from_its_cached_constants_matches_the_direct_formulas_bitwise() {
+        let h = 0.3;
+        let comps: Vec<Component> = (0..12)
+            .map(|n| {
+                Component::new(
+                    0.8 + 0.09 * n as f64,
+                    0.002 + 1e-4 * n as f64,
+                    0.7 * n as f64,
+                )
+                .unwrap()
+            })
+            .collect();
+        let sea = LinearSea::new(comps, 0.4, h, G).unwrap();
+        for i in 0..200 {
+            let (x, z, t) = (0.013 * i as f64, -0.35 + 0.0021 * i as f64, 0.37 * i as f64);
+            let zc = z.max(-h);
+            let (mut u, mut w) = (0.0, 0.0);
+            for (c, &k) in sea.components().iter().zip(sea.wavenumbers()) {
+                let (ch, sh) = profiles(k, h, zc);
+                let th = c.omega() * t + c.phase - k * (x - sea.x_ref());
+                let aw = c.amplitude * c.omega();
+                u += aw * ch * th.cos();
+                w -= aw * sh * th.sin();
+            }
+            let drift: f64 = sea
+                .components()
+                .iter()
+                .zip(sea.wavenumbers())
+                .map(|(c, &k)| drift_profile(c.amplitude, c.omega(), k, h, z))
+                .sum();
+            let (cu, cw) = WaveKinematics::velocity(&sea, x, z, t);
+            assert_eq!(
+                (cu.to_bits(), cw.to_bits()),
+                (u.to_bits(), w.to_bits()),
+                "{x} {z} {t}"
+            );
+            assert_eq!(sea.drift(z, t).to_bits(), drift.to_bits(), "{z}");
+        }
     }
 
     #[test]

@@ -281,6 +281,52 @@ pub fn random_phases(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// The constants of one linear component's orbital velocity and mass-transport drift (Dean &
+/// Dalrymple 1991, sections 4.4 and 7.7), which depend only on the component and the depth:
+/// computed once per sea rather than at every particle of a relaxation zone at every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SeaMode {
+    /// Wavenumber `k` (1/m).
+    pub k: f64,
+    /// Angular frequency `omega` (rad/s).
+    pub omega: f64,
+    /// Phase at `x_ref` (rad).
+    pub phase: f64,
+    /// Velocity amplitude `a omega` (m/s).
+    pub a_omega: f64,
+    /// `-2k` (1/m).
+    pub minus_2k: f64,
+    /// `2k` (1/m).
+    pub two_k: f64,
+    /// `-4k` (1/m).
+    pub minus_4k: f64,
+    /// `1 - e^{-2kh}` (-).
+    pub d: f64,
+    /// `(1 - e^{-2kh})^2` (-).
+    pub d2: f64,
+    /// `a^2 omega k` (m/s).
+    pub drift: f64,
+}
+
+impl SeaMode {
+    fn new(c: &Component, k: f64, depth: f64) -> Self {
+        let omega = c.omega();
+        let d = -(-2.0 * k * depth).exp_m1();
+        Self {
+            k,
+            omega,
+            phase: c.phase,
+            a_omega: c.amplitude * omega,
+            minus_2k: -2.0 * k,
+            two_k: 2.0 * k,
+            minus_4k: -4.0 * k,
+            d,
+            d2: d * d,
+            drift: c.amplitude * c.amplitude * omega * k,
+        }
+    }
+}
+
 /// A sea of linear components, their phases held at the reference abscissa `x_ref` (m), each
 /// with its own wavenumber from the dispersion relation in depth `depth` (m).
 #[derive(Debug, Clone, PartialEq)]
@@ -290,6 +336,9 @@ pub struct LinearSea {
     x_ref: f64,
     depth: f64,
     g: f64,
+    /// Per-component constants of the velocity field and the drift (functions of the
+    /// fields above), computed once for [`crate::wave::WaveKinematics`].
+    modes: Vec<SeaMode>,
 }
 
 impl LinearSea {
@@ -311,13 +360,24 @@ impl LinearSea {
             Component::new(c.frequency, c.amplitude, c.phase)?;
             wavenumbers.push(wavenumber(c.omega(), depth, g)?);
         }
+        let modes = components
+            .iter()
+            .zip(&wavenumbers)
+            .map(|(c, &k)| SeaMode::new(c, k, depth))
+            .collect();
         Ok(Self {
             components,
             wavenumbers,
             x_ref,
             depth,
             g,
+            modes,
         })
+    }
+
+    /// The per-component constants of the velocity field.
+    pub(crate) fn modes(&self) -> &[SeaMode] {
+        &self.modes
     }
 
     /// The components, phases at [`LinearSea::x_ref`].

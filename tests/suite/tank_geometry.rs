@@ -191,11 +191,11 @@ fn narrow_3d_flume_with_walls_or_periodic() {
 /// The still-water level read by the tank's gauges after `settle` seconds with the paddle held
 /// still (its signal a displacement of zero): the largest |eta| over the gauges and the samples
 /// (every 0.1 s) from `settle / 2` on, in units of dp, and the same at t = 0.
-fn still_level_error<const D: usize>(tank: WaveTank<D>, settle: f64) -> (f64, f64) {
+fn still_level_error<T: Real, const D: usize>(tank: WaveTank<D>, settle: f64) -> (f64, f64) {
     let still = MotionSeries::new(vec![0.0, 1e3], vec![0.0, 0.0]).unwrap();
-    let mut scene = tank.drive(Drive::Series(still)).build::<f64>().unwrap();
+    let mut scene = tank.drive(Drive::Series(still)).build::<T>().unwrap();
     let dp = scene.dp;
-    let mut s: DualSphysics<D> = scene
+    let mut s: DualSphysics<D, T> = scene
         .solver_builder::<WendlandC2, _, _, _>()
         .unwrap()
         .build()
@@ -227,7 +227,7 @@ fn still_level_error<const D: usize>(tank: WaveTank<D>, settle: f64) -> (f64, f6
 /// 2 s of still water.
 #[test]
 fn still_water_gauges_read_the_level_after_settling_2d() {
-    let (e0, e) = still_level_error(
+    let (e0, e) = still_level_error::<f64, 2>(
         WaveTank::<2>::regular(0.04, 0.8)
             .unwrap()
             .depth(0.3)
@@ -253,11 +253,13 @@ fn still_water_gauges_read_the_level_after_settling_2d() {
     assert!(e < 0.060 + 0.02, "largest |eta| over 1-2 s: {e} dp");
 }
 
-/// The narrow 3D flume, periodic across (11 k particles), 2 s of still water.
+/// The narrow 3D flume, periodic across (11 k particles), 2 s of still water, in f32 (as the
+/// 3D flume of `tank_3d.rs`; the same run in f64 reads the same level to 1e-3 dp and takes 2.2
+/// times as long).
 #[test]
 #[ignore = "slow: 2 s of a 3D flume"]
 fn still_water_gauges_read_the_level_after_settling_3d() {
-    let (e0, e) = still_level_error(
+    let (e0, e) = still_level_error::<f32, 3>(
         WaveTank::<3>::regular(0.04, 0.8)
             .unwrap()
             .depth(0.2)
@@ -275,10 +277,10 @@ fn still_water_gauges_read_the_level_after_settling_3d() {
         2.0,
     );
     println!("3D still water: |eta| at t = 0 {e0:.4} dp, largest over 1-2 s {e:.4} dp");
-    // Measured: 0.0004 dp at t = 0, 0.054 dp over 1-2 s. Margins as in 2D: 0.008 dp at t = 0,
+    // Measured: 0.0004 dp at t = 0, 0.0535 dp over 1-2 s (f64: 0.0004 and 0.054). Margins as in 2D: 0.008 dp at t = 0,
     // 0.02 dp (about a third of the value) after settling, the bound below a tenth of dp.
     assert!(e0 < 0.0004 + 0.008, "t = 0: {e0} dp");
-    assert!(e < 0.054 + 0.02, "largest |eta| over 1-2 s: {e} dp");
+    assert!(e < 0.0535 + 0.02, "largest |eta| over 1-2 s: {e} dp");
 }
 
 #[test]

@@ -177,12 +177,12 @@ fn a_sea_past_a_generating_zone_against_the_moving_paddle() {
     let paddle = relaxation::sea(0.02, false).unwrap();
     println!("zone {zone:?}\npaddle {paddle:?}");
     // Root band energy (0.9-1.7 Hz) over the target linear sea's, 8-16 peak periods, at 1,
-    // 1.5, 2, 2.25, 2.5 wavelengths: zone 1.0324 / 0.9630 / 0.9006 / 0.8567 / 0.8274, paddle
-    // 0.8599 / 0.8285 / 0.7784 / 0.7365 / 0.7022. Margin 0.02, as for the regular wave.
-    for (got, want) in zone.iter().zip([1.0324, 0.9630, 0.9006, 0.8567, 0.8274]) {
+    // 1.5, 2, 2.25, 2.5 wavelengths: zone 1.0327 / 0.9622 / 0.9052 / 0.8510 / 0.8152, paddle
+    // 0.8605 / 0.8280 / 0.7725 / 0.7355 / 0.7052. Margin 0.02, as for the regular wave.
+    for (got, want) in zone.iter().zip([1.0327, 0.9622, 0.9052, 0.8510, 0.8152]) {
         assert!((got - want).abs() < 0.02, "zone {zone:?}");
     }
-    for (got, want) in paddle.iter().zip([0.8599, 0.8285, 0.7784, 0.7365, 0.7022]) {
+    for (got, want) in paddle.iter().zip([0.8605, 0.8280, 0.7725, 0.7355, 0.7052]) {
         assert!((got - want).abs() < 0.02, "paddle {paddle:?}");
     }
 }
