@@ -89,30 +89,47 @@ pub fn generation(
 /// Reflection coefficients `(relaxation zone at rate (1/s), damping zone)` from 2 to 3
 /// wavelengths.
 pub fn absorption(dp: f64, rate: f64) -> Result<(f64, f64), Box<dyn std::error::Error>> {
-    let mut kr = Vec::new();
-    for absorber in [
-        Absorber::Relaxation {
-            start: 2.0,
-            end: 3.0,
-            rate,
-        },
-        Absorber::Damping {
-            start: 2.0,
-            end: 3.0,
-            beta: 10.0,
-        },
-    ] {
-        let t = tank(dp)?.absorber(absorber)?.gauges(&ABSORPTION_GAUGES)?;
-        let (scene, rep) = run(t, 8.0, 3.0)?;
-        let h: Vec<_> = rep[1..].iter().map(|r| r.harmonics).collect();
-        let r = reflection_least_squares(scene.wave.k(), &scene.gauge_x[1..], &h)?;
-        eprintln!(
-            "absorption, {absorber:?}: incident {:.5} m, reflected {:.5} m, Kr {:.4}",
-            r.incident, r.reflected, r.coefficient
-        );
-        kr.push(r.coefficient);
-    }
-    Ok((kr[0], kr[1]))
+    let relaxation = Absorber::Relaxation {
+        start: 2.0,
+        end: 3.0,
+        rate,
+    };
+    Ok((absorption_kr(dp, relaxation)?, absorption_kr(dp, DAMPING)?))
+}
+
+/// The damping zone of the absorption runs: from 2 to 3 wavelengths, beta 10 /s (the default
+/// case's).
+pub const DAMPING: Absorber = Absorber::Damping {
+    start: 2.0,
+    end: 3.0,
+    beta: 10.0,
+};
+
+/// The reflection coefficient of the tank at spacing `dp` (m) with `absorber`, the last 3 of
+/// 8 periods at [`ABSORPTION_GAUGES`].
+pub fn absorption_kr(dp: f64, absorber: Absorber) -> Result<f64, Box<dyn std::error::Error>> {
+    let t = tank(dp)?.absorber(absorber)?.gauges(&ABSORPTION_GAUGES)?;
+    let (scene, rep) = run(t, 8.0, 3.0)?;
+    let kr = reflection(scene.wave.k(), &scene.gauge_x, &rep)?;
+    eprintln!("absorption, {absorber:?}: Kr {kr:.4}");
+    Ok(kr)
+}
+
+/// The reflection coefficient separated (Mansard & Funke 1980, least squares) from the
+/// reports `rep` at [`ABSORPTION_GAUGES`] (positions `gauge_x`, m) of a wave of wavenumber
+/// `k` (1/m): over the last four gauges.
+pub fn reflection(
+    k: f64,
+    gauge_x: &[f64],
+    rep: &[HarmonicReport],
+) -> Result<f64, Box<dyn std::error::Error>> {
+    let h: Vec<_> = rep[1..].iter().map(|r| r.harmonics).collect();
+    let r = reflection_least_squares(k, &gauge_x[1..], &h)?;
+    eprintln!(
+        "incident {:.5} m, reflected {:.5} m, Kr {:.4}",
+        r.incident, r.reflected, r.coefficient
+    );
+    Ok(r.coefficient)
 }
 
 /// A JONSWAP sea (Hs 0.03 m, fp 1.25 Hz, gamma 3.3, 48 components from 0.8 to 1.9 Hz, seed 1)

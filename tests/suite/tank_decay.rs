@@ -13,13 +13,16 @@
 //! viscosity; phase errors +0.02 to +0.10 rad (C2), -0.01 to -0.04 rad (C4), +0.01 to +0.02
 //! rad (C4, laminar).
 //!
-//! Slow tier: three runs of about 22,600-22,900 steps each (about 35 s each on 2 cores).
+//! Slow tier: three runs of about 22,600-22,900 steps each (about 35 s each on 2 cores); the
+//! C2 run is shared with `tank_shifting` and `tank_relaxation` (`common::default_tank_c2`).
 
 use sphwave::integrator::Symplectic;
-use sphwave::kernel::{Kernel, WendlandC2, WendlandC4};
+use sphwave::kernel::{Kernel, WendlandC4};
 use sphwave::physics::{Artificial, Fourtakas, Laminar, Viscosity};
 use sphwave::solver::Solver;
-use sphwave::tank::{DecayFit, WaveTank, decay_fit};
+use sphwave::tank::{DecayFit, HarmonicReport, WaveTank, decay_fit};
+
+use crate::common::default_tank_c2::{self as shared, default_tank_c2};
 
 /// Periods run and periods analysed at the end.
 const PERIODS: f64 = 12.0;
@@ -39,18 +42,31 @@ fn run<K: Kernel, V: Viscosity + Default>(visc: V) -> DecayFit {
         .run_regular(&mut s, PERIODS, ANALYSED, 40.0)
         .unwrap()
         .report;
-    let fit = decay_fit(&rep).unwrap();
+    fit(&format!("{} + {}", K::NAME, V::NAME), &rep, s.stats().steps)
+}
+
+/// The Wendland C2 run with alpha = 0.01: the run shared with `tank_shifting` and
+/// `tank_relaxation` (`common::default_tank_c2`), the same scene and solver as [`run`].
+fn run_c2() -> DecayFit {
+    let shared = default_tank_c2();
+    assert_eq!(shared::PERIODS, PERIODS);
+    fit(
+        "Wendland C2 + artificial (shared run)",
+        &shared.report(PERIODS, ANALYSED),
+        shared.steps.1,
+    )
+}
+
+fn fit(name: &str, rep: &[HarmonicReport], steps: u64) -> DecayFit {
+    let fit = decay_fit(rep).unwrap();
     println!(
-        "{} + {}: heights {:?}, phases {:?}, {fit:?}, {} steps",
-        K::NAME,
-        V::NAME,
+        "{name}: heights {:?}, phases {:?}, {fit:?}, {steps} steps",
         rep.iter()
             .map(|r| (r.amp_ratio * 1e4).round() / 1e4)
             .collect::<Vec<_>>(),
         rep.iter()
             .map(|r| (r.phase_error * 1e3).round() / 1e3)
             .collect::<Vec<_>>(),
-        s.stats().steps
     );
     fit
 }
@@ -59,7 +75,7 @@ fn run<K: Kernel, V: Viscosity + Default>(visc: V) -> DecayFit {
 #[ignore = "slow: three 12-period runs of the default tank, about 35 s each"]
 fn wendland_c4_and_laminar_viscosity_lose_less_height_per_wavelength() {
     let alpha = || Artificial::new(0.01, 1.0).unwrap();
-    let c2 = run::<WendlandC2, _>(alpha());
+    let c2 = run_c2();
     let c4 = run::<WendlandC4, _>(alpha());
     let c4_laminar = run::<WendlandC4, _>(Laminar::new(1e-6).unwrap());
     // Measured: C2 loses 0.1109 per wavelength (slope standard error 0.0065), C4 0.0671

@@ -20,7 +20,9 @@ use sphwave::kernel::WendlandC2;
 use sphwave::particles::ParticleKind;
 use sphwave::physics::{Artificial, Fourtakas};
 use sphwave::solver::Solver;
-use sphwave::tank::{AwasSettings, Drive, RelaxationGeneration, WaveTank};
+use sphwave::tank::{Absorber, AwasSettings, Drive, RelaxationGeneration, WaveTank};
+
+use crate::common::default_tank_c2::default_tank_c2;
 use sphwave::wave::MotionSeries;
 
 fn tank() -> WaveTank<2> {
@@ -155,13 +157,33 @@ fn heights_past_a_generating_zone_against_the_moving_paddle() {
 }
 
 #[test]
-#[ignore = "slow: two 8-period tank runs, about 1 min"]
+#[ignore = "slow: an 8-period tank run, and the 12-period run shared with tank_decay"]
 fn an_absorbing_zone_reflects_as_little_as_the_damping_zone() {
-    let (relax, damping) = relaxation::absorption(
+    let relax = relaxation::absorption_kr(
         0.02,
-        sphwave::solver::RelaxationZone::DEFAULT_ABSORBING_RATE,
+        Absorber::Relaxation {
+            start: 2.0,
+            end: 3.0,
+            rate: sphwave::solver::RelaxationZone::DEFAULT_ABSORBING_RATE,
+        },
     )
     .unwrap();
+    // The damping zone's run is the default tank with Wendland C2 and alpha = 0.01 to 8
+    // periods, the run shared with `tank_decay` and `tank_shifting`: its gauges are those of
+    // the absorption runs and its damping zone `relaxation::DAMPING`.
+    let shared = default_tank_c2();
+    let wavelength = shared.design.wave.wavelength();
+    for (x, want) in shared
+        .design
+        .gauge_x
+        .iter()
+        .zip(relaxation::ABSORPTION_GAUGES)
+    {
+        assert!((x / wavelength - want).abs() < 1e-12, "gauge at {x} m");
+    }
+    let report = shared.report(8.0, 3.0);
+    let damping =
+        relaxation::reflection(shared.design.wave.k(), &shared.design.gauge_x, &report).unwrap();
     println!("Kr: relaxation {relax:.4}, damping {damping:.4}");
     // Measured 0.0088 (relaxation zone, Jacobsen's weight, 10 /s) and 0.0153 (damping zone,
     // beta 10 /s), the same zone from 2 to 3 wavelengths; bounds 0.0088 + 0.007 and

@@ -14,15 +14,22 @@
 //! of `S_a`, and the 1st percentile of the nearest-neighbour distance over dp (how close the
 //! closest pairs come).
 //!
-//! Slow tier: three runs of about 15k steps of 2,984 particles.
+//! Slow tier: three runs of about 15k steps of 2,984 particles; the unshifted one is shared
+//! with `tank_decay` and `tank_relaxation` (`common::default_tank_c2`).
 
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::{KernelContext, WendlandC2};
+use sphwave::particles::Particles;
 use sphwave::physics::{Artificial, Fourtakas};
 use sphwave::solver::{Shifting, Solver, SurfaceTreatment};
 use sphwave::tank::{HarmonicReport, WaveTank};
 
+use crate::common::default_tank_c2::{self as shared, default_tank_c2};
+
 type Tank2 = Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas>;
+
+/// Periods run; the last 3 are analysed (the default case's window).
+const PERIODS: f64 = 8.0;
 
 /// The heights over the target at the gauges, and the disorder of the interior fluid.
 struct Outcome {
@@ -37,32 +44,49 @@ struct Outcome {
     n: usize,
 }
 
-fn run(shifting: Option<SurfaceTreatment>) -> Outcome {
-    let periods = 8.0;
+/// The run with `treatment` near the surface, or without shifting (`None`: the run shared
+/// with `tank_decay` and `tank_relaxation`, `common::default_tank_c2`, the same scene and
+/// solver to 8 periods).
+fn run(treatment: Option<SurfaceTreatment>) -> Outcome {
+    let Some(t) = treatment else {
+        let shared = default_tank_c2();
+        assert_eq!(shared::KEPT_AT, PERIODS);
+        let rep = shared.report(PERIODS, 3.0);
+        let d = disorder(&shared.particles_at_kept, shared.h, shared.dp);
+        println!("no shifting (shared run): {} steps", shared.steps.0);
+        return outcome(rep, d);
+    };
     let tank = WaveTank::<2>::default_case();
     let period = tank.period();
     let mut scene = tank
-        .duration(periods * period + 1.0)
+        .duration(PERIODS * period + 1.0)
         .unwrap()
         .build()
         .unwrap();
-    let dp = scene.dp;
-    let mut b = scene
+    let mut s: Tank2 = scene
         .solver_builder()
         .unwrap()
         .viscosity(Artificial::new(0.01, 1.0).unwrap())
-        .diffusion(Fourtakas::new(0.1).unwrap());
-    if let Some(t) = shifting {
-        b = b.shifting(scene.shifting().unwrap().with_surface(t));
-    }
-    let mut s: Tank2 = b.build().unwrap();
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .shifting(scene.shifting().unwrap().with_surface(t))
+        .build()
+        .unwrap();
     let rep = scene
-        .run_regular(&mut s, periods, 3.0, 40.0)
+        .run_regular(&mut s, PERIODS, 3.0, 40.0)
         .unwrap()
         .report;
-    // Disorder of the interior fluid, by brute force over all particles.
-    let p = s.particles();
-    let h = scene.h;
+    let d = disorder(s.particles(), scene.h, scene.dp);
+    println!(
+        "shifting {t:?}: {} steps, {:.1} s",
+        s.stats().steps,
+        s.stats().wall_s
+    );
+    outcome(rep, d)
+}
+
+/// `(rms h |grad C|, kernel-sum sd, 1st percentile of the nearest-neighbour distance over dp,
+/// interior particles)` of the fluid, by brute force over all particles.
+fn disorder(p: &Particles<f64, 2>, h: f64, dp: f64) -> (f64, f64, f64, usize) {
     let kernel = KernelContext::<f64, WendlandC2, 2>::new(h).unwrap();
     let rc = kernel.support_radius();
     let (mut g2, mut sums, mut nn) = (0.0, Vec::new(), Vec::new());
@@ -94,12 +118,13 @@ fn run(shifting: Option<SurfaceTreatment>) -> Outcome {
     let mean = sums.iter().sum::<f64>() / n as f64;
     let sum_sd = (sums.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64).sqrt();
     nn.sort_by(f64::total_cmp);
-    let p01 = nn[n / 100];
+    (grad_c, sum_sd, nn[n / 100], n)
+}
+
+fn outcome(rep: Vec<HarmonicReport>, (grad_c, sum_sd, p01, n): (f64, f64, f64, usize)) -> Outcome {
     println!(
-        "shifting {shifting:?}: {} steps, {:.1} s; {n} interior particles: rms h|grad C| \
-         {grad_c:.4}, kernel-sum sd {sum_sd:.4}, nearest neighbour 1st percentile {p01:.4} dp",
-        s.stats().steps,
-        s.stats().wall_s
+        "  {n} interior particles: rms h|grad C| {grad_c:.4}, kernel-sum sd {sum_sd:.4}, \
+         nearest neighbour 1st percentile {p01:.4} dp"
     );
     for r in &rep {
         println!(

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod alloc;
+pub mod default_tank_c2;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
