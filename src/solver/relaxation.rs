@@ -136,8 +136,8 @@ impl RelaxationZone {
 
     /// The default rate of an absorbing zone (1/s). Measured in the default tank (T = 0.8 s,
     /// a zone one wavelength long with Jacobsen's weight, `examples/relaxation.rs`): reflection
-    /// coefficient 0.012 at 5 /s, 0.009 at 10, 0.019 at 20, 0.037 at 100 and 0.077 at 1000,
-    /// where the damping zone with `beta = 10` reflects 0.015. Fast relaxation makes the zone's
+    /// coefficient 0.012 at 5 /s, 0.008 at 10, 0.017 at 20, 0.036 at 100 and 0.077 at 1000,
+    /// where the damping zone with `beta = 10` reflects 0.016. Fast relaxation makes the zone's
     /// edge a reflector; for other periods scale it as `8 / T`.
     pub const DEFAULT_ABSORBING_RATE: f64 = 10.0;
 

@@ -68,6 +68,8 @@ fn regular_wave_converges_to_five_percent_within_four_iterations() {
             r.particle_steps_per_s()
         );
     }
+    // Measured: 2 iterations, height errors 0.053 then 0.0007 (input height 0.0421 m). The
+    // requirement itself is asserted: within 5 % in at most 4 iterations.
     assert!(result.iterations() <= 4);
     assert!(result.last().amplitude_error < 0.05);
 }
@@ -101,6 +103,9 @@ fn focused_group_errors_fall_over_the_first_iterations() {
     };
     let (a, p) = (history.amplitude_errors(), history.phase_errors());
     println!("irregular: amplitude errors {a:?}, phase errors {p:?} rad");
+    // Measured over 3 iterations: amplitude errors 0.236, 0.052, 0.049; phase errors 0.165,
+    // 0.066, 0.023 rad. Asserted: both fall from the first iteration to the last (or the
+    // phase ends within 10 degrees).
     assert!(a.len() >= 2);
     let last = a.len() - 1;
     assert!(a[last] < a[0], "amplitude errors {a:?}");

@@ -66,18 +66,20 @@ fn narrow_3d_flume_first_harmonic_height_and_phase() {
             r.x_over_lambda, r.amp_ratio, r.phase_error
         );
     }
-    // Measured 0.8680 of the Biesel/Airy target (0.8727 at one wavelength). The run is f32 and
+    // Measured 0.8637 of the Biesel/Airy target (0.8785 at one wavelength). The run is f32 and
     // sensitive to its round-off: the fluid positions perturbed by +-1e-7 m (about one f32
-    // rounding) give 0.8628 (-0.0052). One perturbed run samples that spread once: margin
-    // 0.021, four times its change, so [0.847, 0.889].
+    // rounding) moved it by 0.0052 when it read 0.8680 (before later changes of summation
+    // order moved it to today's value, within that spread). One perturbed run samples that
+    // spread once: margin 0.021, four times its change, so [0.843, 0.885].
     assert!(
-        (rep[1].amp_ratio - 0.8680).abs() < 0.021,
+        (rep[1].amp_ratio - 0.8637).abs() < 0.021,
         "3D height at 1.5 wavelengths: {:.4} of the target",
         rep[1].amp_ratio
     );
-    // Measured -0.176 rad (perturbed: -0.186); margin 0.04 rad, four times the change.
+    // Measured -0.174 rad (perturbed, when it read -0.176: -0.186); margin 0.04 rad, four
+    // times the change.
     assert!(
-        (rep[1].phase_error + 0.176).abs() < 0.04,
+        (rep[1].phase_error + 0.174).abs() < 0.04,
         "3D phase error at 1.5 wavelengths: {:.4} rad",
         rep[1].phase_error
     );

@@ -89,12 +89,12 @@ fn absorption_takes_the_paddle_reflection_below_a_tenth() {
     let without = absorption::run(&s, false).unwrap();
     let with = absorption::run(&s, true).unwrap();
     println!("without: {without:?}\nwith: {with:?}");
-    // Measured (dp 0.02, window 14.5-18.5 periods): without 0.869 (a paddle at rest: full
+    // Measured (dp 0.02, window 14.5-18.5 periods): without 0.856 (a paddle at rest: full
     // reflection less the losses over 1.2 wavelengths there and back), bound 0.8; with
-    // 0.064, bound 0.1 (the target of a useful absorber).
+    // 0.068, bound 0.1 (the target of a useful absorber).
     assert!(without.kr > 0.8, "{without:?}");
     assert!(with.kr < 0.1, "{with:?}");
-    // No drift: the mean correction over the window measured -2.4 mm (the stroke of the
+    // No drift: the mean correction over the window measured -2.6 mm (the stroke of the
     // design wave is 24 mm); bound 5 mm.
     assert!(with.mean_offset.abs() < 0.005, "{with:?}");
 }

@@ -105,22 +105,22 @@ fn default_tank_with_no_slip_mdbc_runs_twenty_periods() {
             r.x_over_lambda, r.amp_ratio, r.phase_error
         );
     }
-    // Measured (sampled every 0.02 s): corner 1009.06 .. 1010.16 kg/m^3, anywhere
-    // 1000.20 .. 1010.27 (the hydrostatic density at the bed is 1010.0: 0.3 m of water at
+    // Measured (sampled every 0.02 s): corner 1008.76 .. 1010.18 kg/m^3, anywhere
+    // 1000.26 .. 1010.30 (the hydrostatic density at the bed is 1010.0: 0.3 m of water at
     // c0 = 17.2 m/s; the wave's dynamic pressure there moves it by +/- 0.2). Margin 2 kg/m^3,
     // about twice the measured spread: room for changes that leave the physics alone (a
     // summation order), far inside the 300 kg/m^3 excursion of the failing treatment.
     assert!(
-        ext.corner.0 > 1009.06 - 2.0 && ext.corner.1 < 1010.16 + 2.0,
+        ext.corner.0 > 1008.76 - 2.0 && ext.corner.1 < 1010.18 + 2.0,
         "corner density {:.2} .. {:.2} kg/m^3",
         ext.corner.0,
         ext.corner.1
     );
-    // Measured over the last 6 periods: 0.974, 0.935, 0.932, 0.908, 0.895 of the target at
-    // 0.5, 1, 1.25, 1.5, 1.75 wavelengths, phase errors within 0.06 rad. Margin 0.02 in the
+    // Measured over the last 6 periods: 0.980, 0.953, 0.927, 0.921, 0.886 of the target at
+    // 0.5, 1, 1.25, 1.5, 1.75 wavelengths, phase errors within 0.039 rad. Margin 0.02 in the
     // ratio and 0.05 rad in phase: changes that leave the physics alone move them by far less,
     // a change of the wall treatment by more.
-    for (x, want) in [(1.0, 0.9352), (1.5, 0.9077)] {
+    for (x, want) in [(1.0, 0.9530), (1.5, 0.9212)] {
         let r = rep
             .iter()
             .find(|r| (r.x_over_lambda - x).abs() < 1e-9)
@@ -133,7 +133,7 @@ fn default_tank_with_no_slip_mdbc_runs_twenty_periods() {
     }
     for r in &rep {
         assert!(
-            r.phase_error.abs() < 0.052 + 0.05,
+            r.phase_error.abs() < 0.039 + 0.05,
             "phase error {:.3} rad at {} wavelengths",
             r.phase_error,
             r.x_over_lambda

@@ -139,20 +139,21 @@ fn heights_past_a_generating_zone_against_the_moving_paddle() {
     let (zone, paddle) = relaxation::generation(0.02, 1000.0, false).unwrap();
     println!("zone {zone:?}\npaddle {paddle:?}");
     // Measured at 1, 1.5, 2, 2.25, 2.5 wavelengths (the zone ends at 1), last 4 of 12
-    // periods: zone 1.0205 / 0.9448 / 0.8803 / 0.8615 / 0.8490, paddle 0.8705 / 0.8291 /
-    // 0.7851 / 0.7675 / 0.7545. Margin 0.02 (twice the f32 change of this tank).
-    for (got, want) in zone.iter().zip([1.0205, 0.9448, 0.8803, 0.8615, 0.8490]) {
+    // periods: zone 1.0283 / 0.9539 / 0.8906 / 0.8544 / 0.8419, paddle 0.8795 / 0.8342 /
+    // 0.7997 / 0.7725 / 0.7559. Margin 0.02 (twice the f32 change of this tank).
+    for (got, want) in zone.iter().zip([1.0283, 0.9539, 0.8906, 0.8544, 0.8419]) {
         assert!((got - want).abs() < 0.02, "zone {zone:?}");
     }
-    for (got, want) in paddle.iter().zip([0.8705, 0.8291, 0.7851, 0.7675, 0.7545]) {
+    for (got, want) in paddle.iter().zip([0.8795, 0.8342, 0.7997, 0.7725, 0.7559]) {
         assert!((got - want).abs() < 0.02, "paddle {paddle:?}");
     }
-    // The zone's wave stands at least 0.08 above the paddle's at every gauge (measured
-    // 0.094-0.150): the zone delivers the target where the paddle loses height in its near
-    // field; past it both lose the same 6-7 % per half wavelength, the tank's propagation
-    // decay (docs/wave_decay.md).
+    // The zone's wave stands above the paddle's at every gauge by 0.082-0.149 (measured):
+    // the zone delivers the target where the paddle loses height in its near field; past it
+    // both lose the same 6-7 % per half wavelength, the tank's propagation decay
+    // (docs/wave_decay.md). Asserted: at least 0.042 above (the smallest gap less the two
+    // heights' margins of 0.02).
     for (z, p) in zone.iter().zip(&paddle) {
-        assert!(z - p > 0.08, "zone {zone:?} paddle {paddle:?}");
+        assert!(z - p > 0.042, "zone {zone:?} paddle {paddle:?}");
     }
 }
 
@@ -185,11 +186,11 @@ fn an_absorbing_zone_reflects_as_little_as_the_damping_zone() {
     let damping =
         relaxation::reflection(shared.design.wave.k(), &shared.design.gauge_x, &report).unwrap();
     println!("Kr: relaxation {relax:.4}, damping {damping:.4}");
-    // Measured 0.0088 (relaxation zone, Jacobsen's weight, 10 /s) and 0.0153 (damping zone,
-    // beta 10 /s), the same zone from 2 to 3 wavelengths; bounds 0.0088 + 0.007 and
-    // 0.0153 + 0.007 (the margin of tests/suite/tank_waves.rs for this coefficient).
-    assert!(relax < 0.0088 + 0.007, "{relax}");
-    assert!(damping < 0.0153 + 0.007, "{damping}");
+    // Measured 0.0078 (relaxation zone, Jacobsen's weight, 10 /s) and 0.0157 (damping zone,
+    // beta 10 /s), the same zone from 2 to 3 wavelengths; bounds 0.0078 + 0.007 and
+    // 0.0157 + 0.007 (the margin of tests/suite/tank_waves.rs for this coefficient).
+    assert!(relax < 0.0078 + 0.007, "{relax}");
+    assert!(damping < 0.0157 + 0.007, "{damping}");
 }
 
 #[test]

@@ -165,13 +165,13 @@ fn tangential_shifting_keeps_the_wave_height() {
     }
     // Measured (heights at 0.5, 1, 1.25, 1.5, 1.75 wavelengths; disorder as in the module
     // docs):
-    //   off        0.940 0.881 0.874 0.874 0.831, mean 0.880; grad C 0.0145, S sd 0.0052,
-    //              nearest 0.871 dp
-    //   scaled     0.908 0.824 0.764 0.754 0.753, mean 0.801; 0.0117, 0.0071, 0.795 dp
-    //   tangential 0.931 0.873 0.873 0.861 0.836, mean 0.875; 0.0314, 0.0065, 0.843 dp
+    //   off        0.940 0.882 0.873 0.872 0.830, mean 0.879; grad C 0.0141, S sd 0.0051,
+    //              nearest 0.863 dp
+    //   scaled     0.912 0.822 0.773 0.747 0.742, mean 0.799; 0.0127, 0.0072, 0.794 dp
+    //   tangential 0.932 0.873 0.872 0.860 0.833, mean 0.874; 0.0307, 0.0064, 0.857 dp
     // The tangential treatment keeps the wave: its mean height over the gauges is 0.994 of
-    // the unshifted run's (the requirement asserted: at least 0.99; gauge by gauge -1.0 % to
-    // +0.6 %, -1.5 % at 1.5 wavelengths), where the scaled one loses 9 %.
+    // the unshifted run's (the requirement asserted: at least 0.99; gauge by gauge -1.4 % to
+    // +0.4 %, -1.4 % at 1.5 wavelengths), where the scaled one loses 9 %.
     let keep = mean(&tangential) / mean(&off);
     assert!(keep >= 0.99, "tangential / unshifted mean height {keep:.4}");
     let at = |o: &Outcome, x: f64| {
@@ -181,19 +181,19 @@ fn tangential_shifting_keeps_the_wave_height() {
             .unwrap()
             .amp_ratio
     };
-    // At 1.5 wavelengths 0.861 against 0.754: measured gain 0.107; asserted above 0.077 (a
+    // At 1.5 wavelengths 0.860 against 0.747: measured gain 0.113; asserted above 0.083 (a
     // margin of 0.03, the size of a gauge's scatter between runs of a 3-period window).
     let gain = at(&tangential, 1.5) - at(&scaled, 1.5);
     assert!(
-        gain > 0.077,
+        gain > 0.083,
         "tangential - scaled at 1.5 wavelengths {gain:.4}"
     );
     // Against the scaled treatment its particles are more orderly by two of the three
-    // measures (kernel-sum spread 0.0065 against 0.0071, closest pairs 0.843 dp against 0.795
-    // dp), and not against no shifting at all (0.0052, 0.871 dp), nor by |grad C|, whose
-    // normal part it leaves alone near the surface (0.0314 against 0.0117 and 0.0145): stated
+    // measures (kernel-sum spread 0.0064 against 0.0072, closest pairs 0.857 dp against 0.794
+    // dp), and not against no shifting at all (0.0051, 0.863 dp), nor by |grad C|, whose
+    // normal part it leaves alone near the surface (0.0307 against 0.0127 and 0.0141): stated
     // here, not claimed. Asserted: the two orderings measured, with no margin beyond the
-    // measured gaps (8 % and 0.048 dp), since the runs are deterministic.
+    // measured gaps (11 % and 0.063 dp), since the runs are deterministic.
     assert!(
         tangential.sum_sd < scaled.sum_sd,
         "kernel-sum sd {:.4} vs {:.4}",

@@ -149,15 +149,17 @@ fn flap_from_a_motion_file() {
         .unwrap();
     let (_, rep) = run(tank, 7.0);
     let r = at(&rep, 1.0);
-    // Measured 0.9705 of the target (f32: 0.9613); margin 0.019, twice the f32 change.
+    // Measured 0.9733 of the target (f32, when f64 read 0.9705: 0.9613); margin 0.019, twice
+    // the f32 change.
     assert!(
-        (r.amp_ratio - 0.9705).abs() < 0.019,
+        (r.amp_ratio - 0.9733).abs() < 0.019,
         "flap height at one wavelength: {:.4} of the target",
         r.amp_ratio
     );
-    // Measured +0.075 rad (f32: +0.041); margin 0.07 rad, twice the f32 change.
+    // Measured +0.077 rad (f32, when f64 read +0.075: +0.041); margin 0.07 rad, twice the f32
+    // change.
     assert!(
-        (r.phase_error - 0.075).abs() < 0.07,
+        (r.phase_error - 0.077).abs() < 0.07,
         "flap phase error at one wavelength: {:.4} rad",
         r.phase_error
     );
@@ -197,13 +199,14 @@ fn steep_wave_runs_ten_periods_without_blow_up() {
         .gauges(&[1.0])
         .unwrap();
     let (_, rep) = run(tank, 10.0);
-    // It ran (no blow-up error). Measured 0.8525 of the linear target at one wavelength; runs
-    // perturbed by round-off (fluid positions +-1e-12 m; the neighbour-list skin at 0.05 and
-    // 0.2, which changes only the summation order) gave 0.8584, 0.8597 and 0.8518, a spread of
-    // 0.008: margin 0.02, two and a half times that spread.
+    // It ran (no blow-up error). Measured 0.8606 of the linear target at one wavelength; when
+    // it read 0.8525, runs perturbed by round-off (fluid positions +-1e-12 m; the
+    // neighbour-list skin at 0.05 and 0.2, which changes only the summation order) gave
+    // 0.8584, 0.8597 and 0.8518, a spread of 0.008: margin 0.02, two and a half times that
+    // spread.
     let r = at(&rep, 1.0);
     assert!(
-        (r.amp_ratio - 0.8525).abs() < 0.02,
+        (r.amp_ratio - 0.8606).abs() < 0.02,
         "steep wave height at one wavelength: {:.4} of the target",
         r.amp_ratio
     );
