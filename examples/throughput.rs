@@ -10,6 +10,7 @@
 //!   0.3 m, dp 0.02 m, coefh 1.3, coefsound 10, Wendland C4, laminar viscosity 1e-6 m^2/s,
 //!   Fourtakas delta = 0.1, mDBC with the wall velocity, piston paddle, damping zone), f64 as
 //!   the `sphwave` command runs it, timed from t = 2 s (waves running).
+//! - `default_tank_shifted`: `default_tank` with the default particle shifting on.
 //! - `dambreak3d_f32`: a 3D dam break of about 170,000 particles, the numerics of `tank2d`.
 //!
 //! `cargo run --release --example throughput -- [--case NAME] [--steps N] [--threads 1,2] [--skin S]`
@@ -21,7 +22,7 @@ use sphwave::kernel::Kernel;
 use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Laminar, Tait, Viscosity};
 use sphwave::scene::Tank;
 use sphwave::solver::presets::{DualSphysics, WaveTankDefault2d};
-use sphwave::solver::{Solver, SolverBuilder};
+use sphwave::solver::{Shifting, Solver, SolverBuilder};
 use sphwave::tank::WaveTank;
 
 const G: f64 = 9.81;
@@ -101,18 +102,23 @@ fn still_box<T: Real, const D: usize>(
         .expect("solver")
 }
 
-/// The default case of the `sphwave` command, run to t = 2 s (the paddle ramped up).
-fn default_tank() -> WaveTankDefault2d {
+/// The default case of the `sphwave` command, run to t = 2 s (the paddle ramped up); with
+/// `shifting`, the same with the default particle shifting on (`shifting = true`).
+fn default_tank(shifting: bool) -> WaveTankDefault2d {
     let mut scene = WaveTank::<2>::default_case().build::<f64>().expect("scene");
-    let mut s: WaveTankDefault2d = scene
+    let b = scene
         .solver_builder()
         .expect("builder")
         .viscosity(Laminar::new(1e-6).expect("visc"))
         .diffusion(Fourtakas::new(0.1).expect("ddt"))
         .cfl(0.2)
-        .neighbour_skin(skin())
-        .build()
-        .expect("solver");
+        .neighbour_skin(skin());
+    let b = if shifting {
+        b.shifting(Shifting::new(scene.dp).expect("shifting"))
+    } else {
+        b
+    };
+    let mut s: WaveTankDefault2d = b.build().expect("solver");
     s.run_until(2.0, 1.0, |_| {}).expect("spin-up");
     s
 }
@@ -128,7 +134,11 @@ fn run_case(name: &str, steps: Option<usize>, threads: usize) -> Option<f64> {
             measure(name, &mut s, steps.unwrap_or(200), threads)
         }
         "default_tank" => {
-            let mut s = default_tank();
+            let mut s = default_tank(false);
+            measure(name, &mut s, steps.unwrap_or(2000), threads)
+        }
+        "default_tank_shifted" => {
+            let mut s = default_tank(true);
             measure(name, &mut s, steps.unwrap_or(2000), threads)
         }
         "dambreak3d_f32" => {
@@ -159,9 +169,15 @@ fn main() {
         .unwrap_or_else(|| vec![1, 2]);
     let cases: Vec<String> = match value("--case") {
         Some(c) => vec![c],
-        None => ["tank2d_f32", "tank2d_f64", "default_tank", "dambreak3d_f32"]
-            .map(String::from)
-            .to_vec(),
+        None => [
+            "tank2d_f32",
+            "tank2d_f64",
+            "default_tank",
+            "default_tank_shifted",
+            "dambreak3d_f32",
+        ]
+        .map(String::from)
+        .to_vec(),
     };
     for case in &cases {
         let mut rates = Vec::new();

@@ -479,9 +479,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     }
 
     /// One particle-shifting pass for a step of `dt` (s) at the current state (see
-    /// [`Shifting`]): rebuilds the neighbour grid on the current positions (no re-sort, no
-    /// allocation), computes `grad C` and `div r` of every fluid particle and displaces the
-    /// fluid particles. Only positions change. Does nothing when shifting is off.
+    /// [`Shifting`]): computes `grad C` and `div r` of every fluid particle and displaces the
+    /// fluid particles. Only positions change; no re-sort, no allocation. Does nothing when
+    /// shifting is off. The sums run over the pair loop's neighbour lists, in vector lanes,
+    /// while the lists still hold every neighbour (no particle has moved more than half the
+    /// skin since their build); otherwise (a fresh solver, or a step at which the lists are
+    /// due for a rebuild) over the neighbour grid rebuilt on the current positions. The
+    /// choice is exact, so it does not depend on the thread count.
     ///
     /// Each step calls it once, after the integrator has finished (positions and
     /// velocities at `t^(n+1)`, moving boundaries at their `t^(n+1)` place) and before the
@@ -496,8 +500,16 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         // The grid needs positions inside the periodic box (see `CellList`).
         let dom = self.domain;
         wrap_positions(&mut self.particles.pos, &dom);
-        self.cells.build(&self.particles.pos);
-        state.apply(&self.kernel, &self.cells, &mut self.particles, dt);
+        // The pair loop's lists when they still hold every neighbour (the check is exact, so
+        // the choice does not depend on threads); else a grid on the current positions. The
+        // lists are not rebuilt here: the pair loop rebuilds them at its next evaluation.
+        let around = if self.list.needs_rebuild(&self.particles.pos) {
+            self.cells.build(&self.particles.pos);
+            shifting::Around::Cells(&self.cells)
+        } else {
+            shifting::Around::List(&self.list)
+        };
+        state.apply(&self.kernel, around, &mut self.particles, dt);
     }
 
     /// Relaxes fluid velocities inside the damping zones after a step of `dt` (s).

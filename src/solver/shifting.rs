@@ -54,7 +54,7 @@
 use crate::dim::Vector;
 use crate::error::ConfigError;
 use crate::kernel::{Kernel, KernelContext};
-use crate::neighbours::CellList;
+use crate::neighbours::{CellList, NeighbourList};
 use crate::particles::Particles;
 use crate::real::Real;
 use rayon::prelude::*;
@@ -298,12 +298,12 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
 
     /// One shifting pass over step `dt` (s): computes `grad C`, `div r` and the displacement
     /// of every fluid particle from the current state (gather-only, neighbours in the order of
-    /// `cells`, which must be built on `p.pos`), then moves the fluid particles. Velocities,
+    /// `around`, which must be valid for `p.pos`), then moves the fluid particles. Velocities,
     /// densities and masses are not touched. No allocation.
     pub fn apply<K: Kernel>(
         &mut self,
         kernel: &KernelContext<T, K, D>,
-        cells: &CellList<T, D>,
+        around: Around<'_, T, D>,
         p: &mut Particles<T, D>,
         dt: f64,
     ) {
@@ -335,19 +335,20 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
                 &mut self.div_r[..],
                 &mut self.normal[..],
             );
-            tangential(kernel, cells, &params, (vol, pos, vel, kind), out);
+            tangential(kernel, around, &params, (vol, pos, vel, kind), out);
         } else {
             self.shift
                 .par_iter_mut()
                 .zip(self.div_r.par_iter_mut())
                 .enumerate()
-                .for_each(|(a, (dr, div))| {
+                .for_each_init(Batch::new, |batch, (a, (dr, div))| {
                     if kind[a].is_boundary() {
                         *dr = Vector::<T, D>::zeros();
                         *div = T::zero();
                         return;
                     }
-                    let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
+                    let (grad_c, div_r) =
+                        concentration_gradient(kernel, around, pos, vol, a, batch);
                     *div = div_r;
                     *dr = displacement(&params, grad_c, div_r, vel[a].norm());
                 });
@@ -357,6 +358,47 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
             .par_iter_mut()
             .zip(shift.par_iter())
             .for_each(|(x, dr)| *x += dr);
+    }
+}
+
+/// Where the shifting pass finds a particle's neighbours within the kernel support.
+#[derive(Clone, Copy)]
+pub enum Around<'a, T: Real, const D: usize> {
+    /// A cell grid built on the current positions (candidates in the cell scan's order).
+    Cells(&'a CellList<T, D>),
+    /// The pair loop's neighbour lists, valid for the current positions (no particle has moved
+    /// more than half the skin since they were built, so every neighbour within the cutoff is
+    /// listed); candidates in the lists' order, separations on the minimum image.
+    List(&'a NeighbourList<T, D>),
+}
+
+impl<T: Real, const D: usize> Around<'_, T, D> {
+    /// Calls `f(b, r, r^2)` for every particle `b` within `radius_sq` of particle `a`, `r =
+    /// x_a - x_b` (with the cell grid: within the grid's radius; `a` itself included there).
+    #[inline(always)]
+    fn visit<F: FnMut(usize, [T; D], T)>(
+        &self,
+        pos: &[Vector<T, D>],
+        a: usize,
+        radius_sq: T,
+        mut f: F,
+    ) {
+        match self {
+            Around::Cells(cells) => cells.for_each_neighbour_raw(pos, &pos[a], f),
+            Around::List(list) => {
+                let xa = &pos[a].data.0[0];
+                for b in list.neighbours(a) {
+                    let r = list.separation(xa, &pos[b].data.0[0]);
+                    let mut r2 = T::zero();
+                    for c in r {
+                        r2 += c * c;
+                    }
+                    if r2 < radius_sq {
+                        f(b, r, r2);
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -377,7 +419,7 @@ type ShiftOutputs<'a, T, const D: usize> =
 /// writes the displacement over `grad C`.
 fn tangential<T: Real, K: Kernel, const D: usize>(
     kernel: &KernelContext<T, K, D>,
-    cells: &CellList<T, D>,
+    around: Around<'_, T, D>,
     c: &Params<T>,
     (vol, pos, vel, kind): ShiftInputs<'_, T, D>,
     (shift, div_r, normal): ShiftOutputs<'_, T, D>,
@@ -388,14 +430,14 @@ fn tangential<T: Real, K: Kernel, const D: usize>(
         .zip(div_r.par_iter_mut())
         .zip(normal.par_iter_mut())
         .enumerate()
-        .for_each(|(a, ((g, div), n))| {
+        .for_each_init(Batch::new, |batch, (a, ((g, div), n))| {
             *g = Vector::<T, D>::zeros();
             *n = Vector::<T, D>::zeros();
             *div = T::zero();
             if kind[a].is_boundary() {
                 return;
             }
-            let (grad_c, div_r) = concentration_gradient(kernel, cells, pos, vol, a);
+            let (grad_c, div_r) = concentration_gradient(kernel, around, pos, vol, a, batch);
             *div = div_r;
             *g = Vector::<T, D>::from(grad_c);
             let len = g.norm();
@@ -420,7 +462,8 @@ fn tangential<T: Real, K: Kernel, const D: usize>(
         } else {
             let mut sum = Vector::<T, D>::zeros();
             let mut dist = T::lit(f64::INFINITY);
-            cells.for_each_neighbour_raw(pos, &pos[a], |b, r, r2| {
+            let rc = kernel.support_radius();
+            around.visit(pos, a, rc * rc, |b, r, r2| {
                 let nb = normal[b];
                 if b == a || nb == Vector::<T, D>::zeros() {
                     return;
@@ -461,29 +504,140 @@ struct Params<T> {
 
 /// `(grad C_a, div r_a)` of particle `a` (Nunziata 2025, eq. 2.29, and the position divergence):
 /// `grad C_a = sum_b V_b grad W_ab`, `div r_a = -sum_b V_b r_ab . grad W_ab`, `V_b` from
-/// `vol`, over the neighbours `b != a` in the order of `cells` (periodic images included).
+/// `vol`, over the neighbours `b != a` (periodic images included): on the cell grid in its
+/// scan order, one pair at a time; on the lists in lanes ([`list_gradient`]).
 #[inline]
 fn concentration_gradient<T: Real, K: Kernel, const D: usize>(
     kernel: &KernelContext<T, K, D>,
-    cells: &CellList<T, D>,
+    around: Around<'_, T, D>,
     pos: &[Vector<T, D>],
     vol: &[T],
     a: usize,
+    batch: &mut Batch<T>,
 ) -> ([T; D], T) {
-    let mut g = [T::zero(); D];
-    let mut div = T::zero();
-    cells.for_each_neighbour_raw(pos, &pos[a], |b, r, r2| {
-        if b == a {
-            return;
+    let list = match around {
+        Around::List(list) => list,
+        Around::Cells(_) => {
+            let mut g = [T::zero(); D];
+            let mut div = T::zero();
+            let rc = kernel.support_radius();
+            around.visit(pos, a, rc * rc, |b, r, r2| {
+                if b == a {
+                    return;
+                }
+                // grad W_ab = fac r_ab; r_ab . grad W_ab = fac r^2.
+                let vf = vol[b] * kernel.grad_factor(r2.sqrt());
+                for k in 0..D {
+                    g[k] += vf * r[k];
+                }
+                div -= vf * r2;
+            });
+            return (g, div);
         }
-        // grad W_ab = fac r_ab; r_ab . grad W_ab = fac r^2.
-        let vf = vol[b] * kernel.grad_factor(r2.sqrt());
+    };
+    list_gradient(kernel, list, pos, vol, a, batch)
+}
+
+/// Pairs summed together in [`list_gradient`]'s lanes.
+const LANES: usize = 8;
+/// Candidates copied into a [`Batch`] at a time (a multiple of [`LANES`]).
+const CAP: usize = 128;
+
+/// One particle's list candidates, copied for the lane loop: positions (`D` per candidate)
+/// and volumes.
+pub(crate) struct Batch<T: Real> {
+    x: [T; CAP * 3],
+    vol: [T; CAP],
+}
+
+impl<T: Real> Batch<T> {
+    fn new() -> Self {
+        Self {
+            x: [T::zero(); CAP * 3],
+            vol: [T::zero(); CAP],
+        }
+    }
+}
+
+super::simd::simd_variants! {
+    /// [`concentration_gradient`] over the neighbour list of `a`, on the vector path
+    /// [`super::simd::selected`] returns (every path bitwise the same: the same operations in
+    /// the same order, no fused multiply-adds).
+    fn list_gradient<T: Real, K: Kernel; const D>(
+        kernel: &KernelContext<T, K, D>,
+        list: &NeighbourList<T, D>,
+        pos: &[Vector<T, D>],
+        vol: &[T],
+        a: usize,
+        batch: &mut Batch<T>,
+    ) -> ([T; D], T) => list_gradient_body;
+}
+
+/// The candidates' positions and volumes copied into the batch, [`CAP`] at a time, then
+/// summed in [`LANES`] lane-local sums, added in a fixed order at the end. Candidates beyond
+/// the support (the list's skin) and the padding (the particle's own position, volume 0)
+/// weigh zero; the particle itself, if listed, adds `0 r_aa = 0`. The sums run in the list's
+/// order, so they differ from the cell scan's at round-off, and do not depend on the thread
+/// count.
+#[inline(always)]
+fn list_gradient_body<T: Real, K: Kernel, const D: usize>(
+    kernel: &KernelContext<T, K, D>,
+    list: &NeighbourList<T, D>,
+    pos: &[Vector<T, D>],
+    vol: &[T],
+    a: usize,
+    batch: &mut Batch<T>,
+) -> ([T; D], T) {
+    let period = *list.period();
+    let r2max = kernel.support_radius_sq();
+    let own: [T; D] = std::array::from_fn(|k| pos[a][k]);
+    let mut g = [[T::zero(); LANES]; D];
+    let mut div = [T::zero(); LANES];
+    let mut nbrs = list.neighbours(a);
+    loop {
+        let mut len = 0;
+        while len < CAP {
+            let Some(b) = nbrs.next() else { break };
+            for k in 0..D {
+                batch.x[len * D + k] = pos[b][k];
+            }
+            batch.vol[len] = vol[b];
+            len += 1;
+        }
+        if len == 0 {
+            break;
+        }
+        let padded = len.div_ceil(LANES) * LANES;
+        for i in len..padded {
+            for k in 0..D {
+                batch.x[i * D + k] = own[k];
+            }
+            batch.vol[i] = T::zero();
+        }
+        for chunk in 0..padded / LANES {
+            for l in 0..LANES {
+                let i = chunk * LANES + l;
+                let (r, r2) =
+                    super::interaction::separation(&period, &own, &batch.x[i * D..(i + 1) * D]);
+                let inside = if r2 < r2max { T::one() } else { T::zero() };
+                // grad W_ab = fac r_ab; r_ab . grad W_ab = fac r^2.
+                let vf = inside * batch.vol[i] * kernel.grad_factor(r2.sqrt());
+                for k in 0..D {
+                    g[k][l] += vf * r[k];
+                }
+                div[l] -= vf * r2;
+            }
+        }
+    }
+    let mut gs = [T::zero(); D];
+    let mut ds = T::zero();
+    for l in 0..LANES {
         for k in 0..D {
-            g[k] += vf * r[k];
+            gs[k] += g[k][l];
         }
-        div -= vf * r2;
-    });
-    (g, div)
+        ds += div[l];
+    }
+    (gs, ds)
 }
 
 /// `dr_a = clip(-A h |v_a| dt s_a grad C_a)`, `s_a = clamp((div r - thr)/(d - thr), 0, 1)`.
@@ -539,7 +693,7 @@ mod tests {
         let kernel = KernelContext::<f64, WendlandC2, 2>::new(2f64.sqrt() * dp).unwrap();
         let before = p.pos.clone();
         let mut st = ShiftState::<f64, 2>::new(Shifting::new(dp).unwrap(), p.len());
-        st.apply(&kernel, &cells, &mut p, 1e-3);
+        st.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3);
         let thr = Shifting::default_threshold(2);
         let (mut bulk_err, mut top_max, mut n_bulk, mut n_top) = (0.0f64, 0.0f64, 0, 0);
         for i in 0..p.len() {
@@ -570,6 +724,58 @@ mod tests {
         assert!(n_bulk == 240 && n_top == 30);
         assert!(bulk_err < 0.01, "bulk div r error {bulk_err}");
         assert!(top_max < thr, "top row div r {top_max} >= {thr}");
+    }
+
+    #[test]
+    fn the_list_pass_matches_the_cell_scan_to_round_off() {
+        // A jittered lattice (periodic along x, free top), both surface treatments: the pass
+        // over the Verlet lists (candidates in the skin, lanes) and over the cell grid sum the
+        // same pairs in other orders.
+        use crate::neighbours::{BoundaryNeighbours, NeighbourList};
+        let dp = 0.01;
+        let h = 2f64.sqrt() * dp;
+        let kernel = KernelContext::<f64, WendlandC2, 2>::new(h).unwrap();
+        for surface in [SurfaceTreatment::Scaled, SurfaceTreatment::Tangential] {
+            let (mut p, _) = lattice(dp);
+            for (i, x) in p.pos.iter_mut().enumerate() {
+                let t = i as f64;
+                x[0] += 0.2 * dp * (1.7 * t).sin();
+                x[1] += 0.2 * dp * (2.3 * t).cos();
+            }
+            let axes = [
+                Axis::Periodic { lo: 0.0, hi: 0.3 },
+                Axis::Bounded { lo: -0.1, hi: 0.3 },
+            ];
+            let mut cells = CellList::new(axes, 2.0 * h).unwrap();
+            cells.build(&p.pos);
+            let mut wide = CellList::new(axes, 2.2 * h).unwrap();
+            wide.build(&p.pos);
+            let mut list = NeighbourList::new(2.0 * h, 2.2 * h, &axes);
+            list.build(&wide, &p.pos, &p.kind, BoundaryNeighbours::FluidOnly);
+            let config = Shifting::new(dp).unwrap().with_surface(surface);
+            let mut q = p.clone();
+            let mut by_cells = ShiftState::<f64, 2>::new(config, p.len());
+            by_cells.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3);
+            let mut by_list = ShiftState::<f64, 2>::new(config, q.len());
+            by_list.apply(&kernel, Around::List(&list), &mut q, 1e-3);
+            let clip = config.max_shift();
+            let (mut dr, mut ddiv, mut moved) = (0.0f64, 0.0f64, 0);
+            for i in 0..p.len() {
+                dr = dr.max((by_cells.shift[i] - by_list.shift[i]).amax() / clip);
+                ddiv = ddiv.max((by_cells.div_r[i] - by_list.div_r[i]).abs() / 2.0);
+                moved += usize::from(by_cells.shift[i] != Vector::<f64, 2>::zeros());
+            }
+            println!(
+                "{surface:?}: {moved} of {} particles shifted; largest difference list - cells: \
+                 shift {dr:.2e} of the clip, div r {ddiv:.2e} of d",
+                p.len()
+            );
+            // Measured 2.4e-16 of the clip / 6.7e-16 of d with either treatment: a few ulps;
+            // bound 1e-13, more than two orders of magnitude above, far below any change of
+            // the physics.
+            assert!(moved > 300, "{moved}");
+            assert!(dr < 1e-13 && ddiv < 1e-13, "{dr:e} {ddiv:e}");
+        }
     }
 
     #[test]

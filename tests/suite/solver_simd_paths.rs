@@ -1,6 +1,7 @@
 //! The pair loop's run-time-selected vector code paths (AVX-512F, AVX2, baseline) compute
 //! bitwise identical results: a short 2D dam break and a 3D box run on every path this CPU
-//! can run (with the conservative and the corrected pressure gradient), and every particle's position, velocity and density (matched by id) must equal
+//! can run (with the conservative and the corrected pressure gradient, and with particle
+//! shifting, whose sums run in lanes as well), and every particle's position, velocity and density (matched by id) must equal
 //! the baseline path's as raw floats. The paths run and the ones this CPU lacks are printed
 //! (`--nocapture`); on a CPU with the baseline path only the test compares nothing and says
 //! so.
@@ -9,7 +10,9 @@ use sphwave::Real;
 use sphwave::physics::{Artificial, Fourtakas, Tait};
 use sphwave::scene::Tank;
 use sphwave::solver::presets::DualSphysics;
-use sphwave::solver::{PressureGradient, SimdPath, SolverBuilder, set_simd_path, simd_path};
+use sphwave::solver::{
+    PressureGradient, Shifting, SimdPath, SolverBuilder, set_simd_path, simd_path,
+};
 
 fn run<T: Real, const D: usize>(
     inner: [f64; D],
@@ -17,6 +20,7 @@ fn run<T: Real, const D: usize>(
     dp: f64,
     steps: usize,
     form: PressureGradient,
+    shifting: bool,
 ) -> Vec<(u32, Vec<T>)> {
     let g = 9.81;
     let eos = Tait::water_coefsound(20.0, g, fluid[D - 1]).unwrap();
@@ -27,13 +31,18 @@ fn run<T: Real, const D: usize>(
         .unwrap();
     let mut grav = [0.0; D];
     grav[D - 1] = -g;
-    let mut s: DualSphysics<D, T> = SolverBuilder::new(p, h, eos, dom)
+    let s = SolverBuilder::new(p, h, eos, dom)
         .gravity(grav)
         .viscosity(Artificial::new(0.05, 1.0).unwrap())
         .diffusion(Fourtakas::new(0.1).unwrap())
-        .pressure_gradient(form)
-        .build()
-        .unwrap();
+        .pressure_gradient(form);
+    let mut s: DualSphysics<D, T> = if shifting {
+        s.shifting(Shifting::new(dp).unwrap())
+    } else {
+        s
+    }
+    .build()
+    .unwrap();
     for _ in 0..steps {
         s.step().unwrap();
     }
@@ -56,10 +65,11 @@ fn compare<T: Real, const D: usize>(
     dp: f64,
     steps: usize,
     form: PressureGradient,
+    shifting: bool,
 ) -> Vec<SimdPath> {
     set_simd_path(Some(SimdPath::Baseline)).unwrap();
     assert_eq!(simd_path(), SimdPath::Baseline);
-    let base = run::<T, D>(inner, fluid, dp, steps, form);
+    let base = run::<T, D>(inner, fluid, dp, steps, form, shifting);
     let mut compared = Vec::new();
     for path in SimdPath::available() {
         if path == SimdPath::Baseline {
@@ -67,7 +77,7 @@ fn compare<T: Real, const D: usize>(
         }
         set_simd_path(Some(path)).unwrap();
         assert_eq!(simd_path(), path);
-        let out = run::<T, D>(inner, fluid, dp, steps, form);
+        let out = run::<T, D>(inner, fluid, dp, steps, form, shifting);
         let differing = out.iter().zip(&base).filter(|(a, b)| a != b).count();
         assert_eq!(
             differing,
@@ -95,23 +105,31 @@ fn vector_paths_are_bitwise_identical() {
     for (case, compared) in [
         (
             "2D f32",
-            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons),
+            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, false),
         ),
         (
             "2D f64",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, false),
         ),
         (
             "2D f64, corrected pressure gradient",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, corr),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, corr, false),
+        ),
+        (
+            "2D f64, shifting",
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, true),
+        ),
+        (
+            "3D f32, shifting",
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, true),
         ),
         (
             "3D f32",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, false),
         ),
         (
             "3D f32, corrected pressure gradient",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, corr),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, corr, false),
         ),
     ] {
         let names: Vec<&str> = compared.iter().map(|p| p.name()).collect();

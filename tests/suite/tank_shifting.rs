@@ -168,7 +168,10 @@ fn tangential_shifting_keeps_the_wave_height() {
     //   off        0.940 0.882 0.873 0.872 0.830, mean 0.879; grad C 0.0141, S sd 0.0051,
     //              nearest 0.863 dp
     //   scaled     0.912 0.822 0.773 0.747 0.742, mean 0.799; 0.0127, 0.0072, 0.794 dp
-    //   tangential 0.932 0.873 0.872 0.860 0.833, mean 0.874; 0.0307, 0.0064, 0.857 dp
+    //   tangential 0.933 0.874 0.872 0.860 0.833, mean 0.874; 0.0311, 0.0065, 0.851 dp
+    // (with the shifting sums over the neighbour lists; with the earlier sums over the cell
+    // grid, which differ at round-off, the tangential row read 0.932 0.873 0.872 0.860
+    // 0.833, 0.0307, 0.0064, 0.857 dp, the scaled row the same to the digits shown)
     // The tangential treatment keeps the wave: its mean height over the gauges is 0.994 of
     // the unshifted run's (the requirement asserted: at least 0.99; gauge by gauge -1.4 % to
     // +0.4 %, -1.4 % at 1.5 wavelengths), where the scaled one loses 9 %.
@@ -189,11 +192,11 @@ fn tangential_shifting_keeps_the_wave_height() {
         "tangential - scaled at 1.5 wavelengths {gain:.4}"
     );
     // Against the scaled treatment its particles are more orderly by two of the three
-    // measures (kernel-sum spread 0.0064 against 0.0072, closest pairs 0.857 dp against 0.794
+    // measures (kernel-sum spread 0.0065 against 0.0072, closest pairs 0.851 dp against 0.794
     // dp), and not against no shifting at all (0.0051, 0.863 dp), nor by |grad C|, whose
-    // normal part it leaves alone near the surface (0.0307 against 0.0127 and 0.0141): stated
+    // normal part it leaves alone near the surface (0.0311 against 0.0127 and 0.0141): stated
     // here, not claimed. Asserted: the two orderings measured, with no margin beyond the
-    // measured gaps (11 % and 0.063 dp), since the runs are deterministic.
+    // measured gaps (10 % and 0.057 dp), since the runs are deterministic.
     assert!(
         tangential.sum_sd < scaled.sum_sd,
         "kernel-sum sd {:.4} vs {:.4}",
