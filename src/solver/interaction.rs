@@ -179,13 +179,54 @@ pub(crate) fn shepard_sums<T: Real, K: Kernel, const D: usize>(
         });
 }
 
-/// The candidate records of one particle, copied into a local buffer.
+/// The candidate records of one particle, copied into a local buffer. In f64 field by field
+/// (field `k` of candidate `i` at `k * CAP + i`), so that the lane loop reads each field of a
+/// chunk's candidates as one contiguous vector: record by record the compiler gathers the
+/// eight f64 lanes of each field (`vgatherqpd`), and the f64 rows ran 1.2-1.4 times slower.
+/// In f32 record by record (candidate `i` at `i * s`, one vector copy per candidate): there
+/// the field-major copy, one scalar store per field, measured 14 % slower on one thread
+/// (docs/performance.md, "The candidate batch field by field").
 struct Batch<T: Real> {
     rec: [T; CAP * REC_MAX],
-    /// The candidates' viscous velocities ([`Derived::visc_vel`]), `D` per candidate.
+    /// The candidates' viscous velocities ([`Derived::visc_vel`]), component `k` of
+    /// candidate `i` at `k * CAP + i`.
     vt: [T; CAP * 3],
     /// The candidates' Shepard sums ([`Derived::shepard`], corrected pressure gradient).
     sh: [T; CAP],
+}
+
+impl<T: Real> Batch<T> {
+    /// Whether records are stored field by field (f64) or record by record (f32).
+    #[inline(always)]
+    fn field_major() -> bool {
+        std::mem::size_of::<T>() == 8
+    }
+
+    /// Stores `rec` (`s` fields) as candidate `i`.
+    #[inline(always)]
+    fn put(&mut self, i: usize, s: usize, rec: &[T]) {
+        if Self::field_major() {
+            for k in 0..s {
+                self.rec[k * CAP + i] = rec[k];
+            }
+        } else {
+            self.rec[i * s..(i + 1) * s].copy_from_slice(&rec[..s]);
+        }
+    }
+
+    /// The record of candidate `i` (`s` fields, the rest zero).
+    #[inline(always)]
+    fn record(&self, i: usize, s: usize) -> [T; REC_MAX] {
+        let mut r = [T::zero(); REC_MAX];
+        for k in 0..s {
+            r[k] = if Self::field_major() {
+                self.rec[k * CAP + i]
+            } else {
+                self.rec[i * s + k]
+            };
+        }
+        r
+    }
 }
 
 /// Lane-wise partial sums of one particle.
@@ -331,10 +372,10 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         let mut len = 0;
         while len < CAP {
             let Some(b) = nbrs.next() else { break };
-            batch.rec[len * s..(len + 1) * s].copy_from_slice(&c.rec[b * s..(b + 1) * s]);
+            batch.put(len, s, &c.rec[b * s..(b + 1) * s]);
             if let Some(vt) = c.visc_vel {
                 for k in 0..D {
-                    batch.vt[len * D + k] = vt[b][k];
+                    batch.vt[k * CAP + len] = vt[b][k];
                 }
             }
             if c.corrected {
@@ -347,10 +388,10 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         }
         let padded = len.div_ceil(LANES) * LANES;
         for i in len..padded {
-            batch.rec[i * s..(i + 1) * s].copy_from_slice(own);
+            batch.put(i, s, own);
             if let Some(vt) = c.visc_vel {
                 for k in 0..D {
-                    batch.vt[i * D + k] = vt[a][k];
+                    batch.vt[k * CAP + i] = vt[a][k];
                 }
             }
             if c.corrected {
@@ -540,7 +581,8 @@ fn fluid_pairs<
         let o = chunk * LANES;
         for l in 0..LANES {
             let i = o + l;
-            let rb = &batch.rec[i * s..(i + 1) * s];
+            let rec_b = batch.record(i, s);
+            let rb = &rec_b[..s];
             let (r, r2, inside) = geometry(c, rb, own, i < len);
             let mut v_ab = [T::zero(); D];
             let mut vr = T::zero();
@@ -554,7 +596,7 @@ fn fluid_pairs<
                 let mut dvr = T::zero();
                 for k in 0..D {
                     // A fluid particle's viscous velocity is its own (the record's).
-                    dv[k] = own[D + k] - batch.vt[i * D + k];
+                    dv[k] = own[D + k] - batch.vt[k * CAP + i];
                     dvr += dv[k] * r[k];
                 }
                 (dv, dvr)
@@ -626,7 +668,8 @@ fn boundary_pairs<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D
         let o = chunk * LANES;
         for l in 0..LANES {
             let i = o + l;
-            let rb = &batch.rec[i * s..(i + 1) * s];
+            let rec_b = batch.record(i, s);
+            let rb = &rec_b[..s];
             let (r, r2, inside) = geometry(c, rb, own, i < len);
             let fac = inside * c.kernel.grad_factor(r2.sqrt());
             let mut vr = T::zero();
