@@ -8,7 +8,9 @@ use crate::kernel::Kernel;
 use crate::physics::{DensityDiffusion, Viscosity};
 use crate::probe::GaugeRecorder;
 use crate::real::Real;
-use crate::solver::{BoundaryMethod, PressureGradient, RunStats, SimulationError, Solver};
+use crate::solver::{
+    BoundaryMethod, PressureGradient, RunStats, Shifting, SimulationError, Solver,
+};
 use crate::wave::{MotionSeries, PaddleConfig};
 use std::marker::PhantomData;
 
@@ -34,6 +36,8 @@ pub struct SphFlume<const D: usize, K, V, I, F, T: Real = f64> {
     diffusion: F,
     boundary: BoundaryMethod,
     pressure_gradient: PressureGradient,
+    cfl: f64,
+    shifting: Option<Shifting>,
     runs: Vec<RunStats>,
     _types: PhantomData<(K, I, T)>,
 }
@@ -48,7 +52,9 @@ where
     /// A flume over `tank` with the control point at `control_x` (m from the paddle) and the
     /// given viscosity and density diffusion; mDBC walls with the wall velocity (as
     /// [`crate::tank::TankScene::solver_builder`]) (change with
-    /// [`SphFlume::boundary`]). The paddle ramp is the tank's ([`WaveTank::ramp_periods`]).
+    /// [`SphFlume::boundary`]), the solver's default CFL number
+    /// ([`crate::integrator::DEFAULT_CFL`]; [`SphFlume::cfl`]) and no shifting
+    /// ([`SphFlume::shifting`]). The paddle ramp is the tank's ([`WaveTank::ramp_periods`]).
     ///
     /// # Errors
     /// [`ConfigError`] naming `control_x` (inside the tank, before the absorber's end) or a
@@ -75,6 +81,8 @@ where
             diffusion,
             boundary: BoundaryMethod::Mdbc(crate::solver::Slip::WallVelocity),
             pressure_gradient: PressureGradient::Conservative,
+            cfl: crate::integrator::DEFAULT_CFL,
+            shifting: None,
             runs: Vec::new(),
             _types: PhantomData,
         })
@@ -89,6 +97,19 @@ where
     /// The boundary method of every run.
     pub fn boundary(mut self, boundary: BoundaryMethod) -> Self {
         self.boundary = boundary;
+        self
+    }
+
+    /// The CFL number of every run (checked when a run builds its solver, as
+    /// [`crate::solver::SolverBuilder::cfl`] does: the error names `cfl`).
+    pub fn cfl(mut self, cfl: f64) -> Self {
+        self.cfl = cfl;
+        self
+    }
+
+    /// Particle shifting in every run (`None`: none, the default).
+    pub fn shifting(mut self, shifting: Option<Shifting>) -> Self {
+        self.shifting = shifting;
         self
     }
 
@@ -116,13 +137,18 @@ where
             .drive(Drive::Series(series.clone()))
             .duration(t_end)?;
         let mut scene = tank.build::<T>()?;
-        let mut s: Solver<D, K, V, I, F, T> = scene
+        let b = scene
             .solver_builder::<K, V, I, F>()?
             .viscosity(self.viscosity)
             .diffusion(self.diffusion)
             .boundary(self.boundary)
             .pressure_gradient(self.pressure_gradient)
-            .build()?;
+            .cfl(self.cfl);
+        let b = match self.shifting {
+            Some(sh) => b.shifting(sh),
+            None => b,
+        };
+        let mut s: Solver<D, K, V, I, F, T> = b.build()?;
         let mut rec = GaugeRecorder::<T, D>::new(dt, scene.depth)?;
         rec.add_surface("control", scene.gauges[0].clone());
         s.run_until(t_end, dt, |s| rec.sample(s))?;

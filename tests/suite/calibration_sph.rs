@@ -6,17 +6,21 @@
 //!   one peak wavelength, dp = 0.025 m): the amplitude and phase errors of the dominant
 //!   components fall over the first three iterations.
 //!
-//! Both are in the slow tier (`cargo test --release -- --ignored`); the fast tier runs the SPH
+//! - the flume takes the CFL number and the shifting of a run (fast tier).
+//!
+//! The two calibrations are in the slow tier (`cargo test --release -- --ignored`); the fast tier runs the SPH
 //! flume through `sphwave calibrate` in `tests/suite/cli.rs` and `tests/suite/cli_precision.rs`.
 
 use sphwave::calibration::{
-    CalibrationError, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,
+    CalibrationError, Flume, FocusedGroup, IrregularConfig, RegularConfig, RegularTarget,
     calibrate_irregular, calibrate_regular,
 };
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
 use sphwave::physics::{Fourtakas, Laminar};
+use sphwave::solver::Shifting;
 use sphwave::tank::{SphFlume, WaveTank};
+use sphwave::wave::MotionSeries;
 use sphwave::wave::synthesis::Band;
 use sphwave::wave::{JonswapNormalisation, Spectrum};
 
@@ -41,6 +45,38 @@ fn flume(control_over_lambda: f64, dp: f64, damping: (f64, f64)) -> Flume2 {
         Fourtakas::new(0.1).unwrap(),
     )
     .unwrap()
+}
+
+#[test]
+fn the_flume_takes_the_cfl_number_and_shifting_of_a_run() {
+    // 0.15 s of still water (the paddle held at rest) in the regular-wave flume.
+    let t: Vec<f64> = (0..=3).map(|i| 0.05 * i as f64).collect();
+    let series = MotionSeries::new(t, vec![0.0; 4]).unwrap();
+    let run = |mut f: Flume2| {
+        let rec = f.run(&series).unwrap();
+        (f.runs()[0].steps, rec.eta().to_vec())
+    };
+    let (steps, eta) = run(flume(1.0, 0.02, (2.0, 3.0)));
+    let (steps_again, eta_again) = run(flume(1.0, 0.02, (2.0, 3.0)));
+    let (steps_half, _) = run(flume(1.0, 0.02, (2.0, 3.0)).cfl(0.1));
+    let shifting = Some(Shifting::new(0.02).unwrap());
+    let (steps_shifted, eta_shifted) = run(flume(1.0, 0.02, (2.0, 3.0)).shifting(shifting));
+    println!(
+        "0.15 s: {steps} steps at the default CFL, {steps_half} at 0.1, {steps_shifted} with \
+         shifting; control-point records: {eta:?} / shifted {eta_shifted:?}"
+    );
+    // Deterministic: the same flume twice gives the same run, bit for bit.
+    assert_eq!((steps, &eta), (steps_again, &eta_again));
+    // The time step is CFL h / (c0 + ...): half the CFL number, twice the steps (measured
+    // 354 -> 707; the last step of each output interval is shortened to land on it).
+    let ratio = steps_half as f64 / steps as f64;
+    assert!((ratio - 2.0).abs() < 0.02, "{steps_half} / {steps} steps");
+    // Shifting moves the particles, so the kernel-sum gauge reads otherwise.
+    assert_ne!(eta, eta_shifted, "shifting must change the run");
+    // A CFL number out of range is refused when the run builds its solver, naming `cfl`.
+    let mut bad = flume(1.0, 0.02, (2.0, 3.0)).cfl(5.0);
+    let e = bad.run(&series).unwrap_err().to_string();
+    assert!(e.contains("cfl"), "{e}");
 }
 
 #[test]

@@ -611,17 +611,6 @@ fn known_late_failures_are_refused_by_validate() {
             with(&default, &["wave", "period"], f(8e-4)),
             &["paddle speed", "wave.height"],
         ),
-        // The SPH calibration flume's rules, checked only by `calibrate`.
-        (
-            "calibration with shifting",
-            with(&calib, &["numerics", "shifting"], Value::Boolean(true)),
-            &["numerics.shifting = true"],
-        ),
-        (
-            "calibration at cfl 0.3",
-            with(&calib, &["numerics", "cfl"], f(0.3)),
-            &["numerics.cfl = 0.3"],
-        ),
     ];
     let dir = work_dir("known");
     for (what, text, needles) in list {
@@ -638,5 +627,18 @@ fn known_late_failures_are_refused_by_validate() {
             assert!(e.contains(n), "{what}: stderr should contain `{n}`:\n{e}");
         }
     }
+    // The SPH calibration flume takes the CFL number and shifting as a run does (it once
+    // refused both): a calibration case with them is valid.
+    let with_both = with(&calib, &["numerics", "shifting"], Value::Boolean(true));
+    let with_both = with(&with_both, &["numerics", "cfl"], f(0.3));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = dir.join("calibration.toml");
+    std::fs::write(&case, with_both).unwrap();
+    let (c, e) = sphwave(&["validate", case.to_str().unwrap()]);
+    assert_eq!(
+        c,
+        Some(0),
+        "a calibration with shifting at CFL 0.3 is valid:\n{e}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

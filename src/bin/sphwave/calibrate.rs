@@ -4,8 +4,8 @@
 //!
 //! Flumes: `calibration.flume = "sph"` (the default) runs the case's SPH tank
 //! ([`SphFlume`], one full simulation per iteration, with the case's kernel, viscosity,
-//! diffusion, integrator and wall condition; the solver's default CFL, no shifting, which
-//! validation requires);
+//! diffusion, integrator, wall condition, pressure gradient, CFL number and shifting, as
+//! `run` takes them);
 //! `"surrogate"` uses the library's linear [`SurrogateFlume`] (known gain and phase lag;
 //! seconds, for trying a target and its options).
 
@@ -220,7 +220,9 @@ impl Runner for SphCalibration<'_> {
         let mut flume = SphFlume::<D, K, V, I, F, T>::new(*tank, cal.control_x, v, f)
             .map_err(|e| CliError::case(format!("calibration: {}", rename(e))))?
             .boundary(plan.boundary)
-            .pressure_gradient(plan.pressure_gradient);
+            .pressure_gradient(plan.pressure_gradient)
+            .cfl(plan.cfl)
+            .shifting(plan.shifting);
         if self.opts.verbose {
             eprintln!(
                 "{}: calibrating on the SPH tank, at most {} runs of {} s each",

@@ -737,7 +737,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         _ => None,
     };
     if let Some(cal) = calibration.as_ref().filter(|c| c.surrogate.is_none()) {
-        sph_flume_rules(case, cal, geometry.as_ref(), &mut p);
+        sph_flume_rules(cal, geometry.as_ref(), &mut p);
     }
     if !p.0.is_empty() {
         return Err(p.0);
@@ -1377,24 +1377,9 @@ fn awas_settings(a: &AwasSection, p: &mut Problems) -> Option<Option<AwasSetting
 }
 
 /// What the SPH calibration flume ([`sphwave::tank::SphFlume`], `calibration.flume = "sph"`)
-/// runs with: the solver's default CFL, no shifting, the control point before the end wall
-/// (its gauge).
-fn sph_flume_rules(case: &Case, cal: &CalPlan, geometry: Option<&Geometry>, p: &mut Problems) {
-    let n = &case.numerics;
-    let cfl = sphwave::integrator::DEFAULT_CFL;
-    if n.shifting {
-        p.push(
-            "numerics.shifting = true: the SPH calibration flume (calibration.flume = \"sph\") \
-             runs without shifting; must be false (or calibration.flume = \"surrogate\")",
-        );
-    }
-    if n.cfl != cfl {
-        p.push(format!(
-            "numerics.cfl = {}: the SPH calibration flume (calibration.flume = \"sph\") runs \
-             at the solver's default; must be {cfl}",
-            n.cfl
-        ));
-    }
+/// needs beyond a run: the control point before the end wall (its gauge). It takes the CFL
+/// number and the shifting as `run` does.
+fn sph_flume_rules(cal: &CalPlan, geometry: Option<&Geometry>, p: &mut Problems) {
     fn control<const D: usize>(t: &WaveTank<D>, x: f64, p: &mut Problems) {
         let Ok(wave) = t.design_wave() else {
             return;
