@@ -62,7 +62,7 @@ use super::pressure_gradient::{self as pg, PressureGradient};
 pub const LANES: usize = 8;
 /// Capacity of the per-particle candidate batch (a multiple of [`LANES`]); a particle with
 /// more candidates is processed in several batches.
-const CAP: usize = 128;
+pub(crate) const CAP: usize = 128;
 /// The largest record (3D): position 3, velocity 3, density, pressure, mass, mask.
 const REC_MAX: usize = 10;
 

@@ -59,6 +59,9 @@ use crate::particles::Particles;
 use crate::real::Real;
 use rayon::prelude::*;
 
+// The list pass's lanes and batch capacity are the pair loop's.
+use super::interaction::{CAP, LANES};
+
 /// Which neighbours enter the shifting sums `grad C` and `div r`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ShiftMode {
@@ -363,7 +366,7 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
 
 /// Where the shifting pass finds a particle's neighbours within the kernel support.
 #[derive(Clone, Copy)]
-pub enum Around<'a, T: Real, const D: usize> {
+pub(crate) enum Around<'a, T: Real, const D: usize> {
     /// A cell grid built on the current positions (candidates in the cell scan's order).
     Cells(&'a CellList<T, D>),
     /// The pair loop's neighbour lists, valid for the current positions (no particle has moved
@@ -537,11 +540,6 @@ fn concentration_gradient<T: Real, K: Kernel, const D: usize>(
     };
     list_gradient(kernel, list, pos, vol, a, batch)
 }
-
-/// Pairs summed together in [`list_gradient`]'s lanes.
-const LANES: usize = 8;
-/// Candidates copied into a [`Batch`] at a time (a multiple of [`LANES`]).
-const CAP: usize = 128;
 
 /// One particle's list candidates, copied for the lane loop: positions (`D` per candidate)
 /// and volumes.
