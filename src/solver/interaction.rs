@@ -308,34 +308,40 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         shepard: derived.shepard,
     };
     let skip_boundary = !derived.boundary_continuity;
+    // Pieces of `piece` particles, each with its own candidate batch on the stack: made once
+    // per piece (rayon's `for_each_init` moves its state by value several times per piece,
+    // which for a 14 KB batch cost 2-3 % of the default tank's step).
+    let piece = super::busy_pool::piece_len(kind.len());
     out.acc
-        .par_iter_mut()
-        .zip(out.drho.par_iter_mut())
-        .zip(out.visc_dt.par_iter_mut())
-        .zip(out.pairs.par_iter_mut())
-        .with_max_len(super::busy_pool::piece_len(kind.len()))
+        .par_chunks_mut(piece)
+        .zip(out.drho.par_chunks_mut(piece))
+        .zip(out.visc_dt.par_chunks_mut(piece))
+        .zip(out.pairs.par_chunks_mut(piece))
+        .with_max_len(1)
         .enumerate()
-        .for_each_init(
-            || Batch::<T> {
+        .for_each(|(ci, (((acc, drho), vdt), np))| {
+            let mut batch = Batch::<T> {
                 rec: [T::zero(); CAP * REC_MAX],
                 vt: [T::zero(); CAP * 3],
                 sh: [T::zero(); CAP],
-            },
-            |batch, (a, (((acc_a, drho_a), vdt_a), np_a))| {
+            };
+            let rows = acc.iter_mut().zip(drho).zip(vdt).zip(np);
+            for (j, (((acc_a, drho_a), vdt_a), np_a)) in rows.enumerate() {
+                let a = ci * piece + j;
                 if skip_boundary && kind[a].is_boundary() {
                     *acc_a = Vector::<T, D>::zeros();
                     *drho_a = T::zero();
                     *vdt_a = T::zero();
                     *np_a = 0;
-                    return;
+                    continue;
                 }
-                let (acc, drho, vmax, count) = particle(&c, batch, a);
+                let (acc, drho, vmax, count) = particle(&c, &mut batch, a);
                 *acc_a = Vector::<T, D>::from(acc);
                 *drho_a = drho;
                 *vdt_a = vmax;
                 *np_a = count;
-            },
-        );
+            }
+        });
 }
 
 /// The rates of particle `a`: (acceleration, density rate, time-step term, pair count).
