@@ -24,6 +24,7 @@ mod builder;
 mod busy_pool;
 mod checkpoint;
 mod damping;
+mod dyn_solver;
 mod energy;
 mod gauge_source;
 mod interaction;
@@ -43,6 +44,7 @@ pub use boundary::{
 pub use builder::{DEFAULT_SKIN, SolverBuilder};
 pub use checkpoint::{CHECKPOINT_FORMAT_VERSION, CHECKPOINT_MAGIC, CheckpointError};
 pub use damping::DampingZone;
+pub use dyn_solver::DynSolver;
 pub use energy::{Energy, EnergyRates};
 pub use motion::{ACCELERATION_STEP, Motion, Rotation, SeriesTranslation, Translation};
 pub use pressure_gradient::{CORRECTED_MIN_DETERMINANT, CORRECTED_MIN_SHEPARD, PressureGradient};

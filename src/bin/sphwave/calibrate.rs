@@ -141,7 +141,11 @@ pub fn calibrate(
 type Outcome = (Result<(), CliError>, Option<MotionSeries>, History);
 
 /// Runs the calibration driver of the target on `flume`.
-fn drive<Fl: Flume>(flume: &mut Fl, plan: &Plan, cal: &CalPlan) -> Result<Outcome, CliError> {
+fn drive<Fl: Flume + ?Sized>(
+    flume: &mut Fl,
+    plan: &Plan,
+    cal: &CalPlan,
+) -> Result<Outcome, CliError> {
     let paddle = *flume.paddle();
     let cfg_err = |e: CalibrationError| -> CliError {
         match e {
@@ -229,6 +233,9 @@ impl Runner for SphCalibration<'_> {
                 plan.name, cal.max_iterations, plan.end_time
             );
         }
-        drive(&mut flume, plan, cal)
+        // Through the object-safe `Flume`: the calibration drivers are compiled once, not
+        // once per solver type (one virtual call per flume run).
+        let flume: &mut dyn Flume<Error = sphwave::solver::SimulationError> = &mut flume;
+        drive(flume, plan, cal)
     }
 }

@@ -17,7 +17,7 @@ use sphwave::kernel::Kernel;
 use sphwave::particles::Particles;
 use sphwave::physics::{DensityDiffusion, Viscosity};
 use sphwave::probe::GaugeRecorder;
-use sphwave::solver::{SimulationError, Solver, SolverBuilder};
+use sphwave::solver::{DynSolver, SimulationError, Solver, SolverBuilder};
 use sphwave::tank::HarmonicReport;
 use std::io::Write;
 use std::path::Path;
@@ -78,20 +78,13 @@ fn config_err(e: sphwave::ConfigError) -> CliError {
 
 /// Writes `checkpoint.bin` (atomically): the run, the counters, the gauge records and the
 /// solver state.
-fn write_checkpoint<const D: usize, K, V, I, F, T>(
+fn write_checkpoint<T: Real, const D: usize>(
     out: &mut OutDir,
     record: &RunRecord,
     counters: &Counters,
     rec: &GaugeRecorder<T, D>,
-    s: &Solver<D, K, V, I, F, T>,
-) -> Result<(), CliError>
-where
-    T: Real,
-    K: Kernel,
-    V: Viscosity,
-    I: Integrator,
-    F: DensityDiffusion,
-{
+    s: &dyn DynSolver<T, D>,
+) -> Result<(), CliError> {
     let mut state = Vec::new();
     s.save_state(&mut state)
         .map_err(|e| CliError::Io(format!("{}: {e}", checkpoint::FILE)))?;
@@ -119,7 +112,7 @@ impl Runner for Simulate<'_> {
         I: Integrator + Default,
         F: DensityDiffusion + Default,
     {
-        let (builder, mut rec, tank): (SolverBuilder<D, K, V, I, F, T>, GaugeRecorder<T, D>, _) =
+        let (builder, rec, tank): (SolverBuilder<D, K, V, I, F, T>, GaugeRecorder<T, D>, _) =
             match setup {
                 Setup::Tank(t) => {
                     let mut scene = t.build::<T>().map_err(config_err)?;
@@ -142,6 +135,20 @@ impl Runner for Simulate<'_> {
         let mut solver: Solver<D, K, V, I, F, T> = configure(builder, plan, v, f)
             .build()
             .map_err(|e| crate::preflight::solver_error(plan, e))?;
+        self.drive(plan, &mut solver, rec, tank)
+    }
+}
+
+impl Simulate<'_> {
+    /// Runs a built solver with gauges, snapshots, checkpoints and progress (compiled once
+    /// per scalar and dimension: the solver is seen through [`DynSolver`]).
+    fn drive<T: Real, const D: usize>(
+        self,
+        plan: &Plan,
+        solver: &mut dyn DynSolver<T, D>,
+        mut rec: GaugeRecorder<T, D>,
+        tank: Option<sphwave::tank::TankDesign>,
+    ) -> Result<SimOutput, CliError> {
         // Everything is valid: from here on files are written.
         let n = solver.particles().len();
         let fluid = solver.particles().fluid_count();
@@ -191,8 +198,8 @@ impl Runner for Simulate<'_> {
         };
         let out = &mut *self.out;
         let tol = 1e-9 * plan.gauge_interval;
-        let mut observe = |s: &Solver<D, K, V, I, F, T>| {
-            rec.sample(s);
+        let mut observe = |s: &dyn DynSolver<T, D>| {
+            s.sample(&mut rec);
             last_good.keep(s.particles(), s.time());
             if let Some(dt_vtk) = plan.vtk_interval {
                 if s.time() >= counters.next_vtk - tol && io_error.is_none() {
@@ -221,7 +228,7 @@ impl Runner for Simulate<'_> {
             progress.update(s.time(), plan.end_time, s.stats().particle_steps_per_s());
         };
         if resumed.is_none() {
-            observe(&solver);
+            observe(&*solver);
         }
         // Stopped by Ctrl-C or SIGTERM (only `run` and `resume` install the handler) between
         // two steps; the state then goes into a checkpoint.
@@ -229,7 +236,7 @@ impl Runner for Simulate<'_> {
             plan.end_time,
             plan.gauge_interval,
             origin,
-            crate::interrupt::requested,
+            &mut crate::interrupt::requested,
             &mut observe,
         );
         progress.finish();
@@ -243,7 +250,7 @@ impl Runner for Simulate<'_> {
         if let Some(c) = ck {
             let at_end = interval.is_some() && last_checkpoint != Some(solver.time());
             if failure.is_none() && io_error.is_none() && (interrupted.is_some() || at_end) {
-                write_checkpoint(out, &c.record, &counters, &rec, &solver)?;
+                write_checkpoint(out, &c.record, &counters, &rec, &*solver)?;
             }
         }
         // The gauges so far, also after a failure.
