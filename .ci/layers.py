@@ -33,7 +33,7 @@ import tempfile
 # the modules as [`name`] links before the colon); the script checks that they agree.
 LAYERS = [
     ["real", "reference"],
-    ["dim", "error"],
+    ["dim", "error", "distributed"],
     ["kernel", "particles", "lattice", "physics", "wave"],
     ["neighbours", "integrator", "io", "spectral"],
     ["operators", "probe", "calibration"],

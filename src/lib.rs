@@ -8,7 +8,8 @@
 //! Layers (each depends only on those above it; doc links aside). Every public module is in
 //! one; `.ci/layers.py` checks the list against the `crate::` paths of the code.
 //! - [`real`], [`reference`](mod@reference): the scalar trait; experimental and reference data;
-//! - [`dim`], [`error`]: vectors in the dimension `D`; configuration and simulation errors;
+//! - [`dim`], [`error`], [`distributed`]: vectors in the dimension `D`; configuration and
+//!   simulation errors; the collective communication of a run over several processes;
 //! - [`kernel`], [`particles`], [`lattice`], [`physics`], [`wave`]: smoothing kernels as
 //!   zero-sized types and their per-step context; particle storage; particle lattices;
 //!   equation of state, viscosity and density diffusion options; wave theory, spectra and
@@ -34,6 +35,7 @@
 pub mod calibration;
 pub mod convergence;
 pub mod dim;
+pub mod distributed;
 pub mod error;
 pub mod integrator;
 pub mod io;

@@ -61,6 +61,17 @@ impl ConfigError {
     }
 }
 
+impl ConfigError {
+    /// Shorthand for [`ConfigError::Invalid`].
+    #[cold]
+    pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        ConfigError::Invalid {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
 /// Checks that `value` is finite and strictly positive; otherwise names `field` in the error.
 pub fn require_positive(field: &str, value: f64) -> Result<f64, ConfigError> {
     if value.is_finite() && value > 0.0 {

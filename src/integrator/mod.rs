@@ -109,7 +109,7 @@ pub trait Stepper<T: Real, const D: usize> {
     fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError>;
     /// The variable time step (s) from the last rates, limited so the step does not pass
     /// `t_limit` (s).
-    fn time_step(&self, t_limit: f64) -> f64;
+    fn time_step(&mut self, t_limit: f64) -> f64;
     /// The state and the last rates.
     fn view(&mut self) -> StepView<'_, T, D, Self::State>;
     /// Moves prescribed (moving) boundary particles to time `t` (s), setting their velocity.

@@ -199,6 +199,18 @@ impl<T: Real, const D: usize> CellList<T, D> {
         c
     }
 
+    /// The index along axis 0 (x) of the cell column holding `x`, `0..cells_per_axis()[0]`
+    /// (positions outside a bounded axis fall in its edge columns).
+    pub fn column_of(&self, x: &Vector<T, D>) -> usize {
+        self.cell_coord(x)[0]
+    }
+
+    /// How many cells either side of its own a search visits along each axis (the cells
+    /// are `radius / search_cells()` wide).
+    pub fn search_cells(&self) -> usize {
+        split(D)
+    }
+
     /// The cell's index in the sort: axis 0 slowest, the last axis ([`run_axis`]) fastest.
     #[inline(always)]
     fn linear(&self, c: &[usize; D]) -> usize {
@@ -237,6 +249,26 @@ impl<T: Real, const D: usize> CellList<T, D> {
         }
         self.cell_start[0] = 0;
         self.sorted = false;
+    }
+
+    /// As [`CellList::build`], with the particles of each cell ordered by `key` (unique per
+    /// particle, e.g. the original ids) instead of by index. The order then depends only on
+    /// the positions and keys of the particles, not on their order in the arrays: any subset
+    /// of the particles, in any order, is sorted as it is within the whole set. That is what
+    /// makes sums over neighbours (visited in this order) the same in a process holding a
+    /// part of the particles as in one holding them all.
+    ///
+    /// # Panics
+    /// If `key` is shorter than `positions`.
+    pub fn build_by_key(&mut self, positions: &[Vector<T, D>], key: &[u32]) {
+        self.build(positions);
+        let total = self.cell_start.len() - 1;
+        for c in 0..total {
+            let run = &mut self.order[self.cell_start[c]..self.cell_start[c + 1]];
+            if run.len() > 1 {
+                run.sort_unstable_by_key(|&i| key[i]);
+            }
+        }
     }
 
     /// Declares that the caller has permuted its arrays by [`CellList::order`]: the list now

@@ -248,11 +248,27 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         kind: &[ParticleKind],
         bound: BoundaryNeighbours,
     ) {
+        self.build_owned(cells, positions, kind, bound, &[]);
+    }
+
+    /// As [`NeighbourList::build`], with lists only for the particles `a` with `owned[a]`
+    /// (all of them when `owned` is empty); the others get empty lists but are still found
+    /// as neighbours. A rank of a decomposition lists its own particles, not its copies of
+    /// its neighbours' ([`crate::distributed`]).
+    pub fn build_owned(
+        &mut self,
+        cells: &CellList<T, D>,
+        positions: &[Vector<T, D>],
+        kind: &[ParticleKind],
+        bound: BoundaryNeighbours,
+        owned: &[bool],
+    ) {
+        let all = owned.is_empty();
         self.build_with(
             cells,
             positions,
             positions,
-            |a| kind[a].is_fluid() || bound == BoundaryNeighbours::FluidOnly,
+            |a| (all || owned[a]) && (kind[a].is_fluid() || bound == BoundaryNeighbours::FluidOnly),
             |a, b| b != a && (kind[a].is_fluid() || kind[b].is_fluid()),
         );
     }
@@ -268,11 +284,25 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         positions: &[Vector<T, D>],
         kind: &[ParticleKind],
     ) {
+        self.build_ghosts_owned(cells, ghosts, positions, kind, &[]);
+    }
+
+    /// As [`NeighbourList::build_ghosts`], for the particles with `owned[a]` only (all of
+    /// them when `owned` is empty), as [`NeighbourList::build_owned`].
+    pub fn build_ghosts_owned(
+        &mut self,
+        cells: &CellList<T, D>,
+        ghosts: &[Vector<T, D>],
+        positions: &[Vector<T, D>],
+        kind: &[ParticleKind],
+        owned: &[bool],
+    ) {
+        let all = owned.is_empty();
         self.build_with(
             cells,
             ghosts,
             positions,
-            |a| kind[a].is_boundary() && ghosts[a] != positions[a],
+            |a| (all || owned[a]) && kind[a].is_boundary() && ghosts[a] != positions[a],
             |_, b| kind[b].is_fluid(),
         );
     }

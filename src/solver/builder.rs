@@ -343,6 +343,7 @@ impl<T: Real, const D: usize> Shared<T, D> {
             time: 0.0,
             stats: RunStats::default(),
             rates_s: 0.0,
+            dist: None,
             particles,
         })
     }

@@ -870,7 +870,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             )));
         }
         if let Some(x_ref) = &s.list_ref {
-            self.c.cells.build(x_ref);
+            self.c.cells.build_by_key(x_ref, &s.particles.id);
             if self
                 .c
                 .cells

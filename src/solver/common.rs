@@ -53,4 +53,7 @@ pub(super) struct Common<T: Real, const D: usize> {
     pub(super) stats: RunStats,
     /// Seconds spent in `compute_rates` so far (to split a step's time by phase).
     pub(super) rates_s: f64,
+    /// This rank's part of a decomposition over several processes (`None`: all particles
+    /// are this process's).
+    pub(super) dist: Option<Box<super::partition::Partition>>,
 }

@@ -30,6 +30,7 @@ mod energy;
 mod gauge_source;
 mod interaction;
 mod motion;
+mod partition;
 mod passes;
 pub mod presets;
 mod pressure_gradient;
@@ -133,9 +134,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         self.apply_damping(dt);
         self.apply_relaxation(dt);
         self.wrap_periodic();
+        // A decomposition's copies: the owners' state at the end of the step.
+        partition::refresh_state(&mut self.c);
         self.c.time += dt;
         self.c.stats.steps += 1;
-        self.c.stats.particle_steps += self.c.particles.len() as u64;
+        self.c.stats.particle_steps += match self.c.dist.as_deref() {
+            Some(part) => part.owned_count() as u64,
+            None => self.c.particles.len() as u64,
+        };
         self.c.stats.dt_min = if self.c.stats.steps == 1 {
             dt
         } else {
@@ -403,7 +409,17 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// Re-sorts the particles by cell (neighbours contiguous in memory) and rebuilds the cell
     /// grid and the neighbour lists on the current positions.
     fn rebuild_neighbours(&mut self) {
-        self.c.cells.build(&self.c.particles.pos);
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            // A decomposition's re-sort: particles to their (new) owners, fresh copies.
+            let cells = &self.c.cells;
+            let istate = &mut self.istate;
+            part.redistribute(&mut self.c.particles, &mut |f| istate.arrays_mut(f), &|x| {
+                cells.column_of(x)
+            });
+            partition::resize_buffers(&mut self.c);
+        }
+        let p = &self.c.particles;
+        self.c.cells.build_by_key(&p.pos, &p.id);
         let order = self.c.cells.order();
         self.c.particles.permute(order, &mut self.c.scratch);
         let scratch = &mut self.c.scratch;
@@ -411,19 +427,29 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             StateArrayMut::Vectors(v) => scratch.permute_vectors(v, order),
             StateArrayMut::Scalars(v) => scratch.permute_scalars(v, order),
         });
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            let owned: Vec<bool> = order.iter().map(|&i| part.owned[i]).collect();
+            part.owned = owned;
+            let cells = &self.c.cells;
+            part.set_routes(&self.c.particles, &|x| cells.column_of(x));
+        }
         self.c.cells.mark_reordered();
+        let owned: &[bool] = self.c.dist.as_deref().map_or(&[], |d| &d.owned);
         let bound = if self.c.boundary == BoundaryMethod::Dbc {
             BoundaryNeighbours::FluidOnly
         } else {
             BoundaryNeighbours::None
         };
         let p = &self.c.particles;
-        self.c.list.build(&self.c.cells, &p.pos, &p.kind, bound);
+        self.c
+            .list
+            .build_owned(&self.c.cells, &p.pos, &p.kind, bound, owned);
         if matches!(self.c.boundary, BoundaryMethod::Mdbc(_)) {
             boundary::ghost_positions(p, &self.c.domain, &mut self.c.ghost_pos);
+            let (cells, g) = (&self.c.cells, &self.c.ghost_pos);
             self.c
                 .ghosts
-                .build_ghosts(&self.c.cells, &self.c.ghost_pos, &p.pos, &p.kind);
+                .build_ghosts_owned(cells, g, &p.pos, &p.kind, owned);
         }
         self.c.stats.neighbour_builds += 1;
     }
@@ -509,28 +535,123 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         wrap_positions(&mut self.c.particles.pos, &dom);
     }
 
-    /// The post-step checks; the first offending particle (lowest index) is reported.
-    fn check(&self) -> Result<(), SimulationError> {
-        let bad = passes::first_bad(&self.c.particles, self.c.density_band, &self.c.domain);
+    /// The post-step checks; the first offending particle (lowest index) is reported. In a
+    /// decomposition every rank reports the same one: the lowest id of the first offenders
+    /// of the ranks.
+    fn check(&mut self) -> Result<(), SimulationError> {
+        let p = &self.c.particles;
+        let bad = passes::first_bad(p, self.c.density_band, &self.c.domain);
+        let mut bad = bad.map(|(i, q, v)| (p.id[i], p.kind[i], q, v));
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            bad = partition::first_bad_of_all(part, bad);
+        }
         match bad {
             None => Ok(()),
-            Some((i, quantity, value)) => Err(self.blow_up(i, quantity, value)),
+            Some((id, kind, quantity, value)) => Err(self.blow_up(id, kind, quantity, value)),
         }
     }
 
     #[cold]
-    fn blow_up(&self, i: usize, quantity: BlowUpQuantity, value: f64) -> SimulationError {
+    fn blow_up(
+        &self,
+        particle: u32,
+        kind: ParticleKind,
+        quantity: BlowUpQuantity,
+        value: f64,
+    ) -> SimulationError {
         SimulationError::BlowUp {
             step: self.c.stats.steps,
             time: self.c.time,
-            particle: self.c.particles.id[i],
-            kind: match self.c.particles.kind[i] {
+            particle,
+            kind: match kind {
                 ParticleKind::Fluid => "fluid",
                 ParticleKind::FixedBoundary => "fixed boundary",
                 ParticleKind::MovingBoundary => "moving boundary",
             },
             quantity,
             value,
+        }
+    }
+
+    /// Splits the run over the ranks of `comm`: every rank must hold the same solver (built
+    /// from the same case), and calls this once, before stepping. The tank is cut along x
+    /// into slabs of whole cell columns balanced by particle count; this rank keeps the
+    /// particles of its slab and, from then on, copies of its neighbours' particles within
+    /// one search of its slab (see [`crate::distributed`]). Every step then gives each rank's
+    /// own particles the state, bit for bit, that a single process gives them; the slabs
+    /// are rebalanced at a re-sort when the largest holds 10 % more than the mean.
+    /// [`Solver::gather_particles`] collects the particles on rank 0.
+    ///
+    /// # Errors
+    /// A periodic x axis (slabs along a periodic axis are not supported); particle shifting
+    /// or active wave absorption on (their passes do not run over ranks yet); a solver
+    /// already distributed.
+    pub fn distribute(
+        &mut self,
+        comm: Box<dyn crate::distributed::Communicator>,
+    ) -> Result<(), crate::error::ConfigError> {
+        use crate::error::ConfigError;
+        if self.c.dist.is_some() {
+            return Err(ConfigError::invalid(
+                "distribute",
+                "the solver is distributed already",
+            ));
+        }
+        if matches!(self.c.domain[0], Axis::Periodic { .. }) {
+            return Err(ConfigError::invalid(
+                "domain.x",
+                "periodic along x: slabs are cut along x, which must be bounded",
+            ));
+        }
+        if self.c.shifting.is_some() {
+            return Err(ConfigError::invalid(
+                "shifting",
+                "particle shifting does not run over several processes yet",
+            ));
+        }
+        if self.c.awas.is_some() {
+            return Err(ConfigError::invalid(
+                "awas",
+                "active wave absorption does not run over several processes yet",
+            ));
+        }
+        let cells = &self.c.cells;
+        let column = |x: &Vector<T, D>| cells.column_of(x);
+        // Halo: the columns a search reaches, plus those between a boundary particle and its
+        // mDBC ghost node (and one more, as a moving body carries its nodes across columns).
+        let p = &self.c.particles;
+        let ghost_cols = (0..p.len())
+            .filter(|&i| p.kind[i].is_boundary() && p.normal[i] != Vector::<T, D>::zeros())
+            .map(|i| column(&p.pos[i]).abs_diff(column(&(p.pos[i] + p.normal[i]))) + 1)
+            .max()
+            .unwrap_or(0);
+        let halo = cells.search_cells() + ghost_cols;
+        let columns = cells.cells_per_axis()[0];
+        let mut part = partition::Partition::new(comm, p, columns, &column, halo);
+        let istate = &mut self.istate;
+        part.drop_copies(&mut self.c.particles, &mut |f| istate.arrays_mut(f));
+        self.c.dist = Some(Box::new(part));
+        partition::resize_buffers(&mut self.c);
+        Ok(())
+    }
+
+    /// This process's rank and the number of ranks of a run split by
+    /// [`Solver::distribute`] (`None` when it is not).
+    pub fn rank(&self) -> Option<(usize, usize)> {
+        self.c
+            .dist
+            .as_deref()
+            .map(|d| (d.comm.rank(), d.comm.size()))
+    }
+
+    /// Every rank's own particles, collected on rank 0 in id order (positions, velocities,
+    /// densities and the rest; pressures as the last evaluation left them): `Some` on rank
+    /// 0, `None` on the others; every rank must call it. Without a decomposition, a copy of
+    /// the particles in id order.
+    pub fn gather_particles(&mut self) -> Option<Particles<T, D>> {
+        match self.c.dist.as_deref_mut() {
+            Some(part) => part.gather(&self.c.particles),
+            None => Some(partition::sorted_by_id(&self.c.particles)),
         }
     }
 }
@@ -564,6 +685,10 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     fn compute_rates(&mut self, stage: Evaluation) -> Result<(), SimulationError> {
         let t0 = Instant::now();
+        if stage == Evaluation::WithinStep {
+            // A decomposition's copies: the owners' predicted state.
+            partition::refresh_state(&mut self.c);
+        }
         self.wrap_periodic();
         // The classic mDBC extrapolates once per step, at its start; the slip modes at every
         // evaluation (DualSPHysics 5.4, `JSphCpuSingle::MdbcBoundCorrection`: `MdbcCorrector`
@@ -576,9 +701,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         if run_mdbc {
             boundary::ghost_positions(&self.c.particles, &self.c.domain, &mut self.c.ghost_pos);
         }
-        if self.c.list.needs_rebuild(&self.c.particles.pos)
-            || (run_mdbc && self.c.ghosts.needs_rebuild(&self.c.ghost_pos))
-        {
+        let mut rebuild = self.c.list.needs_rebuild(&self.c.particles.pos)
+            || (run_mdbc && self.c.ghosts.needs_rebuild(&self.c.ghost_pos));
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            // Every rank re-sorts when any must (its particles moved as in one process).
+            rebuild = crate::distributed::any(part.comm.as_ref(), rebuild, &mut part.scratch);
+        }
+        if rebuild {
             self.rebuild_neighbours();
         }
         let t1 = Instant::now();
@@ -632,6 +761,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 },
             );
             std::mem::swap(&mut self.c.particles.rho, &mut self.c.mdbc_rho);
+            partition::refresh_mdbc(&mut self.c);
             let p = &mut self.c.particles;
             passes::boundary_records::<T, D>(
                 &mut self.c.rec,
@@ -652,7 +782,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 &p.kind,
                 &mut self.c.shepard,
             );
+            partition::refresh_shepard(&mut self.c);
         }
+        let p = &self.c.particles;
         interaction::interact(
             &self.kernel,
             &self.visc,
@@ -678,6 +810,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                 pairs: &mut self.c.pairs,
             },
         );
+        partition::zero_copy_rates(&mut self.c);
         // A sum this cheap costs less on one thread than a fork-join.
         self.c.stats.pair_interactions += self.c.pairs.iter().map(|&n| n as u64).sum::<u64>();
         self.c.stats.interaction_passes += 1;
@@ -691,9 +824,18 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         Ok(())
     }
 
-    fn time_step(&self, t_limit: f64) -> f64 {
-        let (amax, vmax, vdt) =
+    fn time_step(&mut self, t_limit: f64) -> f64 {
+        let (mut amax, mut vmax, mut vdt) =
             passes::rate_maxima(&self.c.particles, &self.c.acc, &self.c.visc_dt);
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            // The maxima over every rank (exact), so every rank takes the same step.
+            let m = crate::distributed::all_max(
+                part.comm.as_ref(),
+                [amax, vmax, vdt],
+                &mut part.scratch,
+            );
+            (amax, vmax, vdt) = (m[0], m[1], m[2]);
+        }
         let h = self.kernel.h().to_f64_lossless();
         let c0 = self.c.eos.c0();
         // Time step as DualSPHysics implements it (Monaghan & Kos 1999; Dominguez et al. 2022;

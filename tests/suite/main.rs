@@ -25,6 +25,7 @@ mod solver_config_errors;
 mod solver_conservation;
 mod solver_dam_break;
 mod solver_damping;
+mod solver_distributed;
 mod solver_energy;
 mod solver_hydrostatic;
 mod solver_mdbc;

@@ -134,3 +134,43 @@ fn reordered_queries_match_brute_force() {
         }
     }
 }
+
+/// The ids of `pts` in the order `build_by_key` gives them.
+fn keyed_order(pts: &[Vector<f64, 2>], ids: &[u32]) -> Vec<u32> {
+    let axes = [Axis::Bounded { lo: 0.0, hi: 1.0 }; 2];
+    let mut cells = CellList::new(axes, 0.1).unwrap();
+    cells.build_by_key(pts, ids);
+    cells.order().iter().map(|&i| ids[i]).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Sorted by key within each cell, a subset of the particles in any array order comes
+    /// out in the order it has within the whole set: the order a process holding part of
+    /// the particles must reproduce.
+    #[test]
+    fn keyed_order_of_a_subset_is_the_whole_sets_order_restricted(
+        coords in proptest::collection::vec(0.0f64..1.0, 2..400),
+        keep in proptest::collection::vec(any::<bool>(), 200),
+        rotate in 0usize..200,
+    ) {
+        let pts: Vec<Vector<f64, 2>> = coords
+            .chunks_exact(2)
+            .map(|c| Vector::<f64, 2>::new(c[0], c[1]))
+            .collect();
+        let ids: Vec<u32> = (0..pts.len() as u32).collect();
+        let whole = keyed_order(&pts, &ids);
+        // A subset, rotated and reversed: another array order.
+        let mut sub: Vec<usize> = (0..pts.len()).filter(|&i| keep[i % keep.len()]).collect();
+        if !sub.is_empty() {
+            let r = rotate % sub.len();
+            sub.rotate_left(r);
+        }
+        sub.reverse();
+        let sub_pts: Vec<_> = sub.iter().map(|&i| pts[i]).collect();
+        let sub_ids: Vec<u32> = sub.iter().map(|&i| ids[i]).collect();
+        let expect: Vec<u32> =
+            whole.iter().copied().filter(|id| sub_ids.contains(id)).collect();
+        prop_assert_eq!(keyed_order(&sub_pts, &sub_ids), expect);
+    }
+}

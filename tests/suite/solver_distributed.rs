@@ -1,0 +1,246 @@
+//! A run split over ranks (`Solver::distribute`, ranks as threads through `ThreadComm`)
+//! against the same run in one process: the particles' positions, velocities and densities
+//! at the end are bitwise identical for 1, 2 and 3 ranks (DBC dam break with large
+//! migrations between slabs; the default wave tank with mDBC, the moving paddle and the
+//! damping zone; the corrected pressure gradient; Verlet; f32), and a blow-up stops every
+//! rank with the same diagnostic.
+
+use sphwave::Real;
+use sphwave::distributed::ThreadComm;
+use sphwave::integrator::{Integrator, Verlet};
+use sphwave::kernel::{Kernel, SmoothingLength, WendlandC2};
+use sphwave::particles::Particles;
+use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Tait, Viscosity};
+use sphwave::scene::Tank;
+use sphwave::solver::{PressureGradient, SimulationError, Solver, SolverBuilder};
+use sphwave::tank::WaveTank;
+
+/// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
+/// distributed), gathered in id order; and the step count.
+fn run<const D: usize, K, V, I, F, T>(
+    ranks: Option<usize>,
+    make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
+    t_end: f64,
+) -> Result<(Particles<T, D>, u64), SimulationError>
+where
+    K: Kernel,
+    V: Viscosity,
+    I: Integrator,
+    F: DensityDiffusion,
+    T: Real,
+{
+    let Some(n) = ranks else {
+        let mut s = make();
+        s.run_until(t_end, t_end, |_| {})?;
+        return Ok((s.gather_particles().unwrap(), s.stats().steps));
+    };
+    let results = on_ranks(n, |comm| {
+        let mut s = make();
+        s.distribute(Box::new(comm)).unwrap();
+        let r = s.run_until(t_end, t_end, |_| {});
+        (r, s.gather_particles(), s.stats().steps)
+    });
+    let mut out = None;
+    for (r, p, steps) in results {
+        r?;
+        if let Some(p) = p {
+            out = Some((p, steps));
+        }
+    }
+    Ok(out.expect("rank 0 gathers the particles"))
+}
+
+/// `f(comm)` on `n` ranks, each on its own thread with its own one-thread rayon pool (a rank
+/// waiting for the others then holds no worker another rank needs); the results in rank
+/// order.
+fn on_ranks<R: Send>(n: usize, f: impl Fn(ThreadComm) -> R + Sync) -> Vec<R> {
+    let f = &f;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = ThreadComm::group(n)
+            .into_iter()
+            .map(|comm| {
+                scope.spawn(move || {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .unwrap();
+                    pool.install(|| f(comm))
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    })
+}
+
+fn bits<T: Real, const D: usize>(p: &Particles<T, D>) -> Vec<u64> {
+    let mut v = Vec::new();
+    for i in 0..p.len() {
+        v.push(u64::from(p.id[i]));
+        v.extend(p.pos[i].iter().map(|x| x.to_f64_lossless().to_bits()));
+        v.extend(p.vel[i].iter().map(|x| x.to_f64_lossless().to_bits()));
+        v.push(p.rho[i].to_f64_lossless().to_bits());
+    }
+    v
+}
+
+/// Asserts that 1, 2 and 3 ranks give the single process's particles bit for bit.
+fn assert_split_runs_match<const D: usize, K, V, I, F, T>(
+    name: &str,
+    make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
+    t_end: f64,
+) where
+    K: Kernel,
+    V: Viscosity,
+    I: Integrator,
+    F: DensityDiffusion,
+    T: Real,
+{
+    let (whole, steps) = run(None, make, t_end).unwrap();
+    let reference = bits(&whole);
+    for ranks in 1..=3 {
+        let (p, s) = run(Some(ranks), make, t_end).unwrap();
+        assert_eq!(
+            p.len(),
+            whole.len(),
+            "{name}, {ranks} ranks: particle count"
+        );
+        assert_eq!(s, steps, "{name}, {ranks} ranks: steps");
+        assert!(
+            bits(&p) == reference,
+            "{name}, {ranks} ranks: particles differ from the single process's"
+        );
+    }
+    println!("{name}: {steps} steps, 1-3 ranks bitwise identical to one process");
+}
+
+/// The Koshizuka & Oka dam break at a/dp = 20 (DBC walls), with `pg` pressure gradient.
+fn dam_break<I: Integrator + Default, T: Real>(
+    pg: PressureGradient,
+) -> Solver<2, WendlandC2, Artificial, I, Fourtakas, T> {
+    let (a, g) = (0.1, 9.81);
+    let dp = a / 20.0;
+    let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
+    let eos = Tait::water_coefsound(20.0, g, 2.0 * a).unwrap();
+    let (particles, domain) = Tank::<2>::new([4.0 * a, 3.0 * a], [a, 2.0 * a], dp, 2.0 * h)
+        .unwrap()
+        .build::<T>(&eos, g)
+        .unwrap();
+    SolverBuilder::new(particles, h, eos, domain)
+        .gravity([0.0, -g])
+        .viscosity(Artificial::new(0.1, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .integrator(I::default())
+        .pressure_gradient(pg)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
+    // 0.25 s: the surge crosses the tank, so particles migrate across every slab bound.
+    assert_split_runs_match(
+        "dam break, Symplectic, f64",
+        &|| dam_break::<sphwave::integrator::Symplectic, f64>(PressureGradient::Conservative),
+        0.25,
+    );
+    assert_split_runs_match(
+        "dam break, Verlet, f32",
+        &|| dam_break::<Verlet, f32>(PressureGradient::Conservative),
+        0.15,
+    );
+    assert_split_runs_match(
+        "dam break, corrected pressure gradient",
+        &|| dam_break::<sphwave::integrator::Symplectic, f64>(PressureGradient::Corrected),
+        0.1,
+    );
+}
+
+#[test]
+fn wave_tank_with_mdbc_and_a_paddle_split_over_ranks_is_bitwise_the_single_process_run() {
+    let make = || {
+        let mut scene = WaveTank::<2>::default_case()
+            .duration(1.0)
+            .unwrap()
+            .build::<f64>()
+            .unwrap();
+        let s: sphwave::solver::presets::DualSphysics2d = scene
+            .solver_builder()
+            .unwrap()
+            .viscosity(Artificial::new(0.01, 1.0).unwrap())
+            .diffusion(Fourtakas::new(0.1).unwrap())
+            .build()
+            .unwrap();
+        s
+    };
+    assert_split_runs_match("default tank, mDBC", &make, 0.4);
+}
+
+#[test]
+fn a_blow_up_stops_every_rank_at_the_single_process_step_with_one_diagnostic() {
+    // A density band the surge leaves within a fraction of a second.
+    let make = || {
+        let (a, g) = (0.1, 9.81);
+        let dp = a / 20.0;
+        let h = SmoothingLength::CoefH(1.0).h(dp, 2).unwrap();
+        let eos = Tait::water_coefsound(20.0, g, 2.0 * a).unwrap();
+        let (particles, domain) = Tank::<2>::new([4.0 * a, 3.0 * a], [a, 2.0 * a], dp, 2.0 * h)
+            .unwrap()
+            .build::<f64>(&eos, g)
+            .unwrap();
+        let s: sphwave::solver::presets::DualSphysics2d =
+            SolverBuilder::new(particles, h, eos, domain)
+                .gravity([0.0, -g])
+                .viscosity(Artificial::new(0.1, 1.0).unwrap())
+                .diffusion(Fourtakas::new(0.1).unwrap())
+                .density_band(990.0, 1004.0)
+                .build()
+                .unwrap();
+        s
+    };
+    let single = run(None, &make, 0.5).unwrap_err();
+    let SimulationError::BlowUp { step, time, .. } = single else {
+        panic!("expected a blow-up, got {single}");
+    };
+    println!("one process: {single}");
+    let errors = on_ranks(3, |comm| {
+        let mut s = make();
+        s.distribute(Box::new(comm)).unwrap();
+        let e = s.run_until(0.5, 0.5, |_| {}).unwrap_err();
+        let SimulationError::BlowUp {
+            step: k, time: t, ..
+        } = e
+        else {
+            panic!("expected a blow-up, got {e}");
+        };
+        assert_eq!((k, t), (step, time), "the single process's step and time");
+        e.to_string()
+    });
+    println!("3 ranks: {}", errors[0]);
+    assert!(
+        errors.iter().all(|e| *e == errors[0]),
+        "one diagnostic: {errors:?}"
+    );
+}
+
+#[test]
+fn a_3d_dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
+    // A 0.1 x 0.1 x 0.2 m column in a 0.4 x 0.1 x 0.3 m tank, dp = 0.02 m, DBC walls.
+    let make = || {
+        let (g, dp) = (9.81, 0.02);
+        let h = SmoothingLength::CoefH(1.0).h(dp, 3).unwrap();
+        let eos = Tait::water_coefsound(20.0, g, 0.2).unwrap();
+        let (particles, domain) = Tank::<3>::new([0.4, 0.1, 0.3], [0.1, 0.1, 0.2], dp, 2.0 * h)
+            .unwrap()
+            .build::<f64>(&eos, g)
+            .unwrap();
+        let s: sphwave::solver::presets::DualSphysics3d =
+            SolverBuilder::new(particles, h, eos, domain)
+                .gravity([0.0, 0.0, -g])
+                .viscosity(Artificial::new(0.1, 1.0).unwrap())
+                .diffusion(Fourtakas::new(0.1).unwrap())
+                .build()
+                .unwrap();
+        s
+    };
+    assert_split_runs_match("3D dam break", &make, 0.2);
+}
