@@ -36,6 +36,9 @@ pub struct GaugeRecorder<T: Real, const D: usize> {
     cells: Option<CellList<T, D>>,
     time: Vec<f64>,
     values: Vec<Vec<f64>>,
+    /// One sample's values, and whether this process measured each (a split run).
+    row: Vec<f64>,
+    mine: Vec<bool>,
 }
 
 impl<T: Real, const D: usize> GaugeRecorder<T, D> {
@@ -53,6 +56,8 @@ impl<T: Real, const D: usize> GaugeRecorder<T, D> {
             cells: None,
             time: Vec::new(),
             values: Vec::new(),
+            row: Vec::new(),
+            mine: Vec::new(),
         })
     }
 
@@ -154,10 +159,24 @@ impl<T: Real, const D: usize> GaugeRecorder<T, D> {
                 Err(_) => return,
             },
         };
-        cells.build(&p.pos);
+        // Each cell's particles by id: the sums of a gauge then do not depend on the
+        // particles' order (the same in a process holding part of them, for a split run).
+        cells.build_by_key(&p.pos, &p.id);
         self.time.push(s.time());
         let mut velocity: Option<(usize, Option<[f64; D]>)> = None;
+        self.row.clear();
+        self.mine.clear();
         for (j, (_, probe)) in self.probes.iter().enumerate() {
+            let x = match probe {
+                Probe::Surface(g) => g.horizontal()[0],
+                Probe::Velocity(g, _) | Probe::Pressure(g) => g.position()[0],
+            };
+            let mine = s.measures_at(x);
+            self.mine.push(mine);
+            if !mine {
+                self.row.push(f64::NAN);
+                continue;
+            }
             let v = match probe {
                 Probe::Surface(g) => g
                     .measure(p, s.kernel(), cells)
@@ -178,7 +197,11 @@ impl<T: Real, const D: usize> GaugeRecorder<T, D> {
                     .pressure(p, s.kernel(), cells, s.eos())
                     .unwrap_or(f64::NAN),
             };
-            self.values[j].push(v);
+            self.row.push(v);
+        }
+        s.share_row(&mut self.row, &self.mine);
+        for (col, &v) in self.values.iter_mut().zip(&self.row) {
+            col.push(v);
         }
     }
 

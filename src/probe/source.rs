@@ -28,4 +28,20 @@ pub trait GaugeSource<T: Real, const D: usize> {
 
     /// Simulated time (s).
     fn time(&self) -> f64;
+
+    /// For a run split over processes ([`crate::solver::Solver::distribute`]): whether this
+    /// process measures at `x` (m, along the first axis), i.e. holds every particle that a
+    /// gauge there reads. Exactly one process of a split run measures at any `x`; a
+    /// single process, at every `x` (the default).
+    fn measures_at(&self, x: f64) -> bool {
+        let _ = x;
+        true
+    }
+
+    /// For a run split over processes: replaces, on every process, each value `row[j]` by
+    /// the one of the process that measures it (`mine[j]` says whether this process does).
+    /// Every process must call it. A single process has nothing to share (the default).
+    fn share_row(&self, row: &mut [f64], mine: &[bool]) {
+        let _ = (row, mine);
+    }
 }

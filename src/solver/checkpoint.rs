@@ -786,8 +786,15 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// exactly as it would have without the interruption (bitwise identical particle arrays).
     ///
     /// # Errors
-    /// [`CheckpointError::Io`] from the writer.
+    /// [`CheckpointError::Io`] from the writer, or for a run split over processes
+    /// ([`Solver::distribute`]), which cannot be checkpointed yet.
     pub fn save_state(&self, w: &mut impl Write) -> Result<(), CheckpointError> {
+        if self.c.dist.is_some() {
+            return Err(std::io::Error::other(
+                "a run split over several processes cannot be checkpointed yet",
+            )
+            .into());
+        }
         let st = Saving {
             time: self.c.time,
             motion_time: self.c.motion_time,
@@ -820,8 +827,15 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// # Errors
     /// A [`CheckpointError`] naming the problem: I/O, not a checkpoint, truncated, checksum,
     /// format version, another solver type or another case (naming what differs), malformed
-    /// contents. On an error the solver is unchanged.
+    /// contents; I/O for a split run ([`Solver::distribute`]). On an error the solver is
+    /// unchanged.
     pub fn load_state(&mut self, r: &mut impl Read) -> Result<(), CheckpointError> {
+        if self.c.dist.is_some() {
+            return Err(std::io::Error::other(
+                "a run split over several processes cannot resume from a checkpoint yet",
+            )
+            .into());
+        }
         let mut buf = Vec::new();
         r.read_to_end(&mut buf)?;
         let mut d = open(&buf)?;

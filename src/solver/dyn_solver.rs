@@ -27,6 +27,16 @@ pub trait DynSolver<T: Real, const D: usize> {
     fn stats(&self) -> &RunStats;
     /// [`Solver::awas`].
     fn awas(&self) -> Option<(&Awas<D>, &AwasState)>;
+    /// [`Solver::rank`].
+    fn rank(&self) -> Option<(usize, usize)>;
+    /// [`Solver::owned_particles_into`].
+    fn owned_particles_into(&self, out: &mut Particles<T, D>);
+    /// [`Solver::gather`].
+    fn gather(&self, p: &Particles<T, D>) -> Option<Particles<T, D>>;
+    /// [`Solver::particle_totals`].
+    fn particle_totals(&self) -> (usize, usize);
+    /// [`Solver::particle_steps_total`].
+    fn particle_steps_total(&self) -> u64;
     /// Samples every gauge of `rec` at the current state ([`GaugeRecorder::sample`]).
     fn sample(&self, rec: &mut GaugeRecorder<T, D>);
     /// [`Solver::save_state`].
@@ -75,6 +85,26 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     fn awas(&self) -> Option<(&Awas<D>, &AwasState)> {
         Solver::awas(self)
+    }
+
+    fn rank(&self) -> Option<(usize, usize)> {
+        Solver::rank(self)
+    }
+
+    fn owned_particles_into(&self, out: &mut Particles<T, D>) {
+        Solver::owned_particles_into(self, out);
+    }
+
+    fn gather(&self, p: &Particles<T, D>) -> Option<Particles<T, D>> {
+        Solver::gather(self, p)
+    }
+
+    fn particle_totals(&self) -> (usize, usize) {
+        Solver::particle_totals(self)
+    }
+
+    fn particle_steps_total(&self) -> u64 {
+        Solver::particle_steps_total(self)
     }
 
     fn sample(&self, rec: &mut GaugeRecorder<T, D>) {

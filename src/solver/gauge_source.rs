@@ -1,6 +1,7 @@
 //! The solver as the source a gauge recorder samples.
 
 use super::Solver;
+use crate::dim::Vector;
 use crate::integrator::Integrator;
 use crate::kernel::{Kernel, KernelContext};
 use crate::neighbours::Axis;
@@ -32,5 +33,22 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     fn time(&self) -> f64 {
         Solver::time(self)
+    }
+
+    fn measures_at(&self, x: f64) -> bool {
+        match self.c.dist.as_deref() {
+            Some(part) => {
+                let mut at = Vector::<T, D>::zeros();
+                at[0] = T::lit(x);
+                part.owns_column(self.c.cells.column_of(&at))
+            }
+            None => true,
+        }
+    }
+
+    fn share_row(&self, row: &mut [f64], mine: &[bool]) {
+        if let Some(part) = self.c.dist.as_deref() {
+            super::partition::share_row(part.comm.as_ref(), row, mine);
+        }
     }
 }

@@ -249,7 +249,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         while self.c.time < t_end - tol {
             let t_next = (t0 + k as f64 * output_interval).min(t_end);
             while self.c.time < t_next - tol {
-                if stop() {
+                let mut stopping = stop();
+                if let Some(part) = self.c.dist.as_deref_mut() {
+                    // Every rank stops at the same step when any is asked to.
+                    stopping =
+                        crate::distributed::any(part.comm.as_ref(), stopping, &mut part.scratch);
+                }
+                if stopping {
                     return Ok(false);
                 }
                 self.step_until(t_next)?;
@@ -631,7 +637,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         let istate = &mut self.istate;
         part.drop_copies(&mut self.c.particles, &mut |f| istate.arrays_mut(f));
         self.c.dist = Some(Box::new(part));
-        partition::resize_buffers(&mut self.c);
+        // The halo now, so that the state before the first step is complete too (the first
+        // evaluation then finds the lists fresh, sorted as it would sort them).
+        self.rebuild_neighbours();
         Ok(())
     }
 
@@ -648,11 +656,55 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// densities and the rest; pressures as the last evaluation left them): `Some` on rank
     /// 0, `None` on the others; every rank must call it. Without a decomposition, a copy of
     /// the particles in id order.
-    pub fn gather_particles(&mut self) -> Option<Particles<T, D>> {
-        match self.c.dist.as_deref_mut() {
-            Some(part) => part.gather(&self.c.particles),
-            None => Some(partition::sorted_by_id(&self.c.particles)),
+    pub fn gather_particles(&self) -> Option<Particles<T, D>> {
+        let mut own = Particles::new();
+        self.owned_particles_into(&mut own);
+        self.gather(&own)
+    }
+
+    /// Copies this rank's own particles (all of them without a decomposition) into `out`,
+    /// whose buffers are reused.
+    pub fn owned_particles_into(&self, out: &mut Particles<T, D>) {
+        let owned: &[bool] = self.c.dist.as_deref().map_or(&[], |d| &d.owned);
+        partition::owned_into(&self.c.particles, owned, out);
+    }
+
+    /// Every rank's `p` (for instance its [`Solver::owned_particles_into`] at some earlier
+    /// time), collected on rank 0 in id order: `Some` on rank 0, `None` on the others;
+    /// every rank must call it. Without a decomposition, `p` in id order.
+    pub fn gather(&self, p: &Particles<T, D>) -> Option<Particles<T, D>> {
+        match self.c.dist.as_deref() {
+            Some(part) => partition::gather_set(part.comm.as_ref(), p),
+            None => Some(partition::sorted_by_id(p)),
         }
+    }
+
+    /// The particles of the whole run, and its fluid particles, over every rank (every rank
+    /// must call it in a split run).
+    pub fn particle_totals(&self) -> (usize, usize) {
+        let p = &self.c.particles;
+        let Some(part) = self.c.dist.as_deref() else {
+            return (p.len(), p.fluid_count());
+        };
+        let fluid = (0..p.len())
+            .filter(|&i| part.owned[i] && p.kind[i].is_fluid())
+            .count();
+        let mut sum = Vec::new();
+        let local = [part.owned_count() as f64, fluid as f64];
+        crate::distributed::all_sum(part.comm.as_ref(), &local, &mut sum);
+        (sum[0] as usize, sum[1] as usize)
+    }
+
+    /// The particle-steps of the run so far over every rank (each rank counts its own
+    /// particles; every rank must call it in a split run).
+    pub fn particle_steps_total(&self) -> u64 {
+        let own = self.c.stats.particle_steps;
+        let Some(part) = self.c.dist.as_deref() else {
+            return own;
+        };
+        let mut sum = Vec::new();
+        crate::distributed::all_sum(part.comm.as_ref(), &[own as f64], &mut sum);
+        sum[0] as u64
     }
 }
 

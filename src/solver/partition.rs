@@ -107,6 +107,11 @@ impl Partition {
         }
     }
 
+    /// True when this rank's slab holds cell column `col`.
+    pub(super) fn owns_column(&self, col: usize) -> bool {
+        self.slabs.owner(col) == self.comm.rank()
+    }
+
     /// Owned particles in this rank's arrays.
     pub(super) fn owned_count(&self) -> usize {
         self.owned.iter().filter(|&&o| o).count()
@@ -272,30 +277,6 @@ impl Partition {
             .iter()
             .zip(self.rbuf.chunks_exact(width.max(1)))
             .map(|(&i, v)| (i as usize, v))
-    }
-
-    /// Every rank's owned particles of `p`, on rank 0 in id order (`None` elsewhere).
-    pub(super) fn gather<T: Real, const D: usize>(
-        &mut self,
-        p: &Particles<T, D>,
-    ) -> Option<Particles<T, D>> {
-        let none = &mut |_: &mut dyn FnMut(StateArrayMut<'_, T, D>)| {};
-        let n = self.comm.size();
-        self.sbuf.clear();
-        for i in (0..p.len()).filter(|&i| self.owned[i]) {
-            pack_particle(p, none, i, &mut self.sbuf);
-        }
-        self.wcounts.clear();
-        self.wcounts.resize(n, 0);
-        self.wcounts[0] = self.sbuf.len();
-        self.comm
-            .exchange(&self.sbuf, &self.wcounts, &mut self.rbuf, &mut self.rcounts);
-        if self.comm.rank() != 0 {
-            return None;
-        }
-        let mut all = Particles::new();
-        append_particles(&mut all, none, &self.rbuf);
-        Some(sorted_by_id(&all))
     }
 
     /// This rank's copies (local indices).
@@ -557,4 +538,56 @@ pub(super) fn first_bad_of_all(
             };
             (r[1] as u32, kind, quantities[r[3] as usize], r[4])
         })
+}
+
+/// [`crate::probe::GaugeSource::share_row`] over the ranks of `comm`: each value from the
+/// rank that measured it (the first that says so), on every rank.
+pub(super) fn share_row(comm: &dyn Communicator, row: &mut [f64], mine: &[bool]) {
+    let n = row.len();
+    let mut local = Vec::with_capacity(2 * n);
+    local.extend_from_slice(row);
+    local.extend(mine.iter().map(|&m| f64::from(u8::from(m))));
+    let mut all = Vec::new();
+    comm.all_gather(&local, &mut all);
+    for (j, v) in row.iter_mut().enumerate() {
+        if let Some(r) = all.chunks_exact(2 * n).find(|r| r[n + j] != 0.0) {
+            *v = r[j];
+        }
+    }
+}
+
+/// Every rank's `p` (any particle sets, one per rank), collected on rank 0 in id order
+/// (`None` on the other ranks); every rank must call it.
+pub(super) fn gather_set<T: Real, const D: usize>(
+    comm: &dyn Communicator,
+    p: &Particles<T, D>,
+) -> Option<Particles<T, D>> {
+    let none = &mut |_: &mut dyn FnMut(StateArrayMut<'_, T, D>)| {};
+    let mut send = Vec::new();
+    for i in 0..p.len() {
+        pack_particle(p, none, i, &mut send);
+    }
+    let mut counts = vec![0; comm.size()];
+    counts[0] = send.len();
+    let (mut recv, mut rc) = (Vec::new(), Vec::new());
+    comm.exchange(&send, &counts, &mut recv, &mut rc);
+    if comm.rank() != 0 {
+        return None;
+    }
+    let mut all = Particles::new();
+    append_particles(&mut all, none, &recv);
+    Some(sorted_by_id(&all))
+}
+
+/// The particles of `p` with `owned[i]`, into `out` (its buffers reused).
+pub(super) fn owned_into<T: Real, const D: usize>(
+    p: &Particles<T, D>,
+    owned: &[bool],
+    out: &mut Particles<T, D>,
+) {
+    out.clone_from(p);
+    if !owned.is_empty() {
+        let none = &mut |_: &mut dyn FnMut(StateArrayMut<'_, T, D>)| {};
+        retain_particles(out, none, owned);
+    }
 }

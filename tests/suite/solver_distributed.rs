@@ -13,7 +13,7 @@ use sphwave::particles::Particles;
 use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Tait, Viscosity};
 use sphwave::scene::Tank;
 use sphwave::solver::{PressureGradient, SimulationError, Solver, SolverBuilder};
-use sphwave::tank::WaveTank;
+use sphwave::tank::{TankScene, WaveTank};
 
 /// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
 /// distributed), gathered in id order; and the step count.
@@ -155,24 +155,27 @@ fn dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
     );
 }
 
+/// The default wave tank (mDBC with the wall velocity, piston paddle, damping zone) for 1 s
+/// of paddle signal, with DualSPHysics's numerics (alpha 0.01), and its solver.
+fn default_tank() -> (TankScene<f64, 2>, sphwave::solver::presets::DualSphysics2d) {
+    let mut scene = WaveTank::<2>::default_case()
+        .duration(1.0)
+        .unwrap()
+        .build::<f64>()
+        .unwrap();
+    let s = scene
+        .solver_builder()
+        .unwrap()
+        .viscosity(Artificial::new(0.01, 1.0).unwrap())
+        .diffusion(Fourtakas::new(0.1).unwrap())
+        .build()
+        .unwrap();
+    (scene, s)
+}
+
 #[test]
 fn wave_tank_with_mdbc_and_a_paddle_split_over_ranks_is_bitwise_the_single_process_run() {
-    let make = || {
-        let mut scene = WaveTank::<2>::default_case()
-            .duration(1.0)
-            .unwrap()
-            .build::<f64>()
-            .unwrap();
-        let s: sphwave::solver::presets::DualSphysics2d = scene
-            .solver_builder()
-            .unwrap()
-            .viscosity(Artificial::new(0.01, 1.0).unwrap())
-            .diffusion(Fourtakas::new(0.1).unwrap())
-            .build()
-            .unwrap();
-        s
-    };
-    assert_split_runs_match("default tank, mDBC", &make, 0.4);
+    assert_split_runs_match("default tank, mDBC", &|| default_tank().1, 0.4);
 }
 
 #[test]
@@ -243,4 +246,51 @@ fn a_3d_dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
         s
     };
     assert_split_runs_match("3D dam break", &make, 0.2);
+}
+
+/// The default tank's gauge records to 0.6 s (sampled every 0.02 s), on `ranks` ranks
+/// (`None`: one process), as bits.
+fn tank_gauges(ranks: Option<usize>) -> Vec<Vec<u64>> {
+    let run = |comm: Option<ThreadComm>| {
+        let (scene, mut s) = default_tank();
+        if let Some(c) = comm {
+            s.distribute(Box::new(c)).unwrap();
+        }
+        let mut rec = scene.gauge_recorder(0.02).unwrap();
+        s.run_until(0.6, rec.interval(), |s| rec.sample(s)).unwrap();
+        (0..rec.labels().len())
+            .map(|i| rec.column(i).unwrap().iter().map(|v| v.to_bits()).collect())
+            .collect::<Vec<Vec<u64>>>()
+    };
+    match ranks {
+        None => run(None),
+        Some(n) => {
+            let all = on_ranks(n, |c| run(Some(c)));
+            assert!(
+                all.iter().all(|r| *r == all[0]),
+                "every rank records the same"
+            );
+            all.into_iter().next().unwrap()
+        }
+    }
+}
+
+#[test]
+fn gauges_of_a_split_tank_are_bitwise_the_single_process_records() {
+    let whole = tank_gauges(None);
+    // Five surface gauges, 31 samples, every one measured (finite).
+    assert!(whole.len() >= 5 && whole[0].len() == 31);
+    assert!(
+        whole
+            .iter()
+            .flatten()
+            .all(|&b| f64::from_bits(b).is_finite())
+    );
+    for ranks in 2..=3 {
+        let split = tank_gauges(Some(ranks));
+        assert!(
+            split == whole,
+            "{ranks} ranks: the gauge records differ from the single process's"
+        );
+    }
 }

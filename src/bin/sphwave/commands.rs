@@ -88,8 +88,20 @@ pub fn run_case(
     let (c, base, _) = parse_case(&text, case)?;
     let (plan, est) = check(&c, &base, cli)?;
     report(cli, &plan.name, &plan, &est);
+    if checkpoint_interval.is_some() && crate::ranks::size() > 1 {
+        return Err(CliError::Usage(
+            "--checkpoint-interval: a run split over MPI ranks cannot be checkpointed yet".into(),
+        ));
+    }
     let mut out = output::OutDir::new(&cli.out);
-    out.prepare(cli.force)?;
+    let prepared = out.prepare(cli.force);
+    if !crate::ranks::agree(prepared.is_ok()) {
+        prepared?;
+        return Err(CliError::Usage(
+            "rank 0 could not prepare the output folder (its message says why)".into(),
+        ));
+    }
+    let split = crate::ranks::size() > 1;
     let record = checkpoint::RunRecord {
         case_text: text,
         case_path: case.map_or(String::new(), |p| p.display().to_string()),
@@ -98,7 +110,8 @@ pub fn run_case(
         interval: checkpoint_interval,
     };
     let opts = run::RunOpts {
-        checkpoint: Some(run::Checkpointing {
+        // A split run stops on Ctrl-C too, with the outputs so far but no checkpoint.
+        checkpoint: (!split).then_some(run::Checkpointing {
             record,
             resume: None,
         }),
@@ -172,6 +185,11 @@ fn simulate(
     match (sim.failure, sim.interrupted) {
         (Some(f), _) if cli.json => Err(CliError::Reported(f)),
         (Some(f), _) => Err(CliError::Simulation(f)),
+        (None, Some(t)) if crate::ranks::size() > 1 => Err(CliError::Interrupted(format!(
+            "interrupted at t = {t} s: the outputs so far are in {} (a run split over MPI \
+             ranks writes no checkpoint yet)",
+            shown.display()
+        ))),
         (None, Some(t)) => Err(CliError::Interrupted(format!(
             "interrupted at t = {t} s: the checkpoint and the outputs so far are in {}; \
              continue with: sphwave resume {}",

@@ -18,6 +18,8 @@
 //! file is written atomically (a temporary file in the same folder, synced, then renamed).
 //! Ctrl-C or SIGTERM during `run` or `resume` stops after the current step, writes a
 //! checkpoint and the outputs so far, and says how to resume.
+//! `mpirun -np N sphwave run CASE` (built with the feature `mpi`) splits the run over N
+//! processes, rank 0 writing the outputs.
 //! Exit codes: 0 success, 2 case/validation/usage error (nothing written), 1 a simulation
 //! failure or an output error, 3 `study --collect` found rows not finished (the others
 //! collected), 130 interrupted (a checkpoint written).
@@ -38,6 +40,7 @@ mod output;
 mod plots;
 mod preflight;
 mod progress;
+mod ranks;
 mod run;
 mod scheduler;
 mod sim_output;
@@ -132,7 +135,36 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match main_inner(&cli) {
+    let mut cli = cli;
+    if let Err(e) = ranks::init() {
+        eprint!("sphwave: {e}");
+        return ExitCode::from(e.code());
+    }
+    if ranks::size() > 1 && !matches!(cli.command, Command::Run { .. }) {
+        ranks::finish();
+        if ranks::rank() == 0 {
+            eprintln!("sphwave: only `run` runs over MPI ranks: start the others without mpirun");
+        }
+        return ExitCode::from(2);
+    }
+    if ranks::rank() > 0 {
+        // Rank 0 writes the outputs and speaks; the others run the same command into a
+        // private folder, removed at the end.
+        cli.out = ranks::scratch_out();
+        cli.force = true;
+        cli.quiet = true;
+        cli.json = false;
+    }
+    let result = main_inner(&cli);
+    ranks::finish();
+    if ranks::rank() > 0 {
+        let _ = std::fs::remove_dir_all(&cli.out);
+        return match result {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => ExitCode::from(e.code()),
+        };
+    }
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprint!("sphwave: {e}");

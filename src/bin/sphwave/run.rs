@@ -116,6 +116,9 @@ impl Runner for Simulate<'_> {
         let mut solver: Solver<D, K, V, I, F, T> = configure(base, plan, v, f)
             .build()
             .map_err(|e| crate::preflight::solver_error(plan, e))?;
+        if let Some(world) = crate::ranks::take() {
+            solver.distribute(world).map_err(config_err)?;
+        }
         self.drive(plan, &mut solver, rec, tank)
     }
 }
@@ -167,8 +170,8 @@ impl Simulate<'_> {
         tank: Option<sphwave::tank::TankDesign>,
     ) -> Result<SimOutput, CliError> {
         // Everything is valid: from here on files are written.
-        let n = solver.particles().len();
-        let fluid = solver.particles().fluid_count();
+        let (n, fluid) = solver.particle_totals();
+        let split = solver.rank().is_some();
         if self.opts.verbose {
             eprintln!(
                 "{}: {n} particles ({fluid} fluid), {}D, dp = {} m, {}, end time {} s",
@@ -217,14 +220,29 @@ impl Simulate<'_> {
         let tol = 1e-9 * plan.gauge_interval;
         let mut observe = |s: &dyn DynSolver<T, D>| {
             s.sample(&mut rec);
-            last_good.keep(s.particles(), s.time());
+            if split {
+                // This rank's own particles (gathered on rank 0 for a snapshot).
+                s.owned_particles_into(&mut last_good.particles);
+                last_good.time = s.time();
+            } else {
+                last_good.keep(s.particles(), s.time());
+            }
             if let Some(dt_vtk) = plan.vtk_interval {
                 if s.time() >= counters.next_vtk - tol && io_error.is_none() {
                     let rel = format!("vtk/{}_{:04}.vtk", plan.name, counters.vtk_index);
                     let title = format!("sphwave {} t = {} s", plan.name, s.time());
-                    if let Err(e) =
-                        out.write(&rel, |w| Ok(write_vtk_legacy(w, s.particles(), &title)?))
-                    {
+                    // In id order (whatever the sort, and however many ranks ran it): on
+                    // rank 0, every rank's particles.
+                    let snapshot = if split {
+                        s.gather(&last_good.particles)
+                    } else {
+                        s.gather(s.particles())
+                    };
+                    let written = match &snapshot {
+                        Some(p) => out.write(&rel, |w| Ok(write_vtk_legacy(w, p, &title)?)),
+                        None => Ok(()),
+                    };
+                    if let Err(e) = written {
                         io_error = Some(e);
                     }
                     counters.vtk_index += 1;
@@ -272,6 +290,12 @@ impl Simulate<'_> {
         }
         // The gauges so far, also after a failure.
         out.write("gauges.csv", |w| Ok(rec.write_csv(w)?))?;
+        if split && failure.is_some() {
+            // Rank 0 writes every rank's last good particles.
+            if let Some(all) = solver.gather(&last_good.particles) {
+                last_good.particles = all;
+            }
+        }
         let last_good = match &failure {
             Some(f) if !last_good.particles.pos.is_empty() => {
                 let rel = format!("vtk/{}_last_good.vtk", plan.name);
@@ -290,6 +314,11 @@ impl Simulate<'_> {
             return Err(e);
         }
         let st = solver.stats();
+        let pss = if split {
+            solver.particle_steps_total() as f64 / st.wall_s
+        } else {
+            st.particle_steps_per_s()
+        };
         let labels: Vec<String> = rec.labels().iter().map(|s| s.to_string()).collect();
         let columns = (0..labels.len())
             .map(|i| rec.column(i).unwrap_or(&[]).to_vec())
@@ -299,7 +328,7 @@ impl Simulate<'_> {
             fluid,
             steps: st.steps,
             wall_s: st.wall_s,
-            pss: st.particle_steps_per_s(),
+            pss,
             times: rec.times().to_vec(),
             labels,
             columns,
