@@ -643,6 +643,21 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         Ok(())
     }
 
+    /// A split run's slab on this rank: its cell columns along x (of the grid's
+    /// `cells_per_axis()[0]`), the copies it holds, and how many times the slabs were
+    /// rebalanced so far; `None` when the run is not split.
+    pub fn slab(&self) -> Option<SlabInfo> {
+        self.c.dist.as_deref().map(|d| {
+            let (columns, of) = d.slab();
+            SlabInfo {
+                columns,
+                of,
+                copies: d.copies().len(),
+                rebalances: d.rebalances,
+            }
+        })
+    }
+
     /// This process's rank and the number of ranks of a run split by
     /// [`Solver::distribute`] (`None` when it is not).
     pub fn rank(&self) -> Option<(usize, usize)> {
@@ -706,6 +721,19 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         crate::distributed::all_sum(part.comm.as_ref(), &[own as f64], &mut sum);
         sum[0] as u64
     }
+}
+
+/// One rank's slab of a split run ([`Solver::slab`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SlabInfo {
+    /// The rank's cell columns along x.
+    pub columns: std::ops::Range<usize>,
+    /// The grid's columns along x.
+    pub of: usize,
+    /// The copies of other ranks' particles the rank holds (its halo).
+    pub copies: usize,
+    /// How many times the slabs were rebalanced.
+    pub rebalances: u64,
 }
 
 /// Moves positions back into `[lo, hi)` along the periodic axes of `dom`.

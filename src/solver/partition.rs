@@ -66,6 +66,8 @@ pub(super) struct Partition {
     global: Vec<f64>,
     counts: Vec<u64>,
     wcounts: Vec<usize>,
+    /// Times the slab bounds moved.
+    pub(super) rebalances: u64,
 }
 
 impl Partition {
@@ -104,7 +106,13 @@ impl Partition {
             global: Vec::new(),
             counts: Vec::new(),
             wcounts: Vec::new(),
+            rebalances: 0,
         }
+    }
+
+    /// This rank's columns, of how many.
+    pub(super) fn slab(&self) -> (std::ops::Range<usize>, usize) {
+        (self.slabs.range(self.comm.rank()), self.slabs.columns())
     }
 
     /// True when this rank's slab holds cell column `col`.
@@ -154,6 +162,7 @@ impl Partition {
             let next = Slabs::balanced(counts, self.slabs.ranks());
             if self.slabs.imbalance(counts) - next.imbalance(counts) > 1e-9 {
                 self.slabs = next;
+                self.rebalances += 1;
             }
         }
         // Migration.

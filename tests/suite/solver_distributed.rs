@@ -16,12 +16,12 @@ use sphwave::solver::{PressureGradient, SimulationError, Solver, SolverBuilder};
 use sphwave::tank::{TankScene, WaveTank};
 
 /// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
-/// distributed), gathered in id order; and the step count.
+/// distributed), gathered in id order; the step count; the slab rebalances.
 fn run<const D: usize, K, V, I, F, T>(
     ranks: Option<usize>,
     make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
     t_end: f64,
-) -> Result<(Particles<T, D>, u64), SimulationError>
+) -> Result<(Particles<T, D>, u64, u64), SimulationError>
 where
     K: Kernel,
     V: Viscosity,
@@ -32,19 +32,20 @@ where
     let Some(n) = ranks else {
         let mut s = make();
         s.run_until(t_end, t_end, |_| {})?;
-        return Ok((s.gather_particles().unwrap(), s.stats().steps));
+        return Ok((s.gather_particles().unwrap(), s.stats().steps, 0));
     };
     let results = on_ranks(n, |comm| {
         let mut s = make();
         s.distribute(Box::new(comm)).unwrap();
         let r = s.run_until(t_end, t_end, |_| {});
-        (r, s.gather_particles(), s.stats().steps)
+        (r, s.gather_particles(), s.stats().steps, s.slab().unwrap())
     });
     let mut out = None;
-    for (r, p, steps) in results {
+    for (r, p, steps, slab) in results {
         r?;
+        println!("  {n} ranks: {slab:?}");
         if let Some(p) = p {
-            out = Some((p, steps));
+            out = Some((p, steps, slab.rebalances));
         }
     }
     Ok(out.expect("rank 0 gathers the particles"))
@@ -83,22 +84,28 @@ fn bits<T: Real, const D: usize>(p: &Particles<T, D>) -> Vec<u64> {
     v
 }
 
-/// Asserts that 1, 2 and 3 ranks give the single process's particles bit for bit.
+/// Asserts that 1, 2 and 3 ranks give the single process's particles bit for bit; returns
+/// the slab rebalances of the 2- and 3-rank runs.
 fn assert_split_runs_match<const D: usize, K, V, I, F, T>(
     name: &str,
     make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
     t_end: f64,
-) where
+) -> [u64; 2]
+where
     K: Kernel,
     V: Viscosity,
     I: Integrator,
     F: DensityDiffusion,
     T: Real,
 {
-    let (whole, steps) = run(None, make, t_end).unwrap();
+    let (whole, steps, _) = run(None, make, t_end).unwrap();
     let reference = bits(&whole);
+    let mut rebalances = [0; 2];
     for ranks in 1..=3 {
-        let (p, s) = run(Some(ranks), make, t_end).unwrap();
+        let (p, s, r) = run(Some(ranks), make, t_end).unwrap();
+        if ranks > 1 {
+            rebalances[ranks - 2] = r;
+        }
         assert_eq!(
             p.len(),
             whole.len(),
@@ -111,6 +118,7 @@ fn assert_split_runs_match<const D: usize, K, V, I, F, T>(
         );
     }
     println!("{name}: {steps} steps, 1-3 ranks bitwise identical to one process");
+    rebalances
 }
 
 /// The Koshizuka & Oka dam break at a/dp = 20 (DBC walls), with `pg` pressure gradient.
@@ -137,18 +145,23 @@ fn dam_break<I: Integrator + Default, T: Real>(
 
 #[test]
 fn dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
-    // 0.25 s: the surge crosses the tank, so particles migrate across every slab bound.
-    assert_split_runs_match(
+    // 0.25 s: the surge crosses the tank, so particles migrate across every slab bound, and
+    // the slabs, balanced on the column at rest, are rebalanced as it spreads.
+    let rebalances = assert_split_runs_match(
         "dam break, Symplectic, f64",
         &|| dam_break::<sphwave::integrator::Symplectic, f64>(PressureGradient::Conservative),
         0.25,
     );
-    assert_split_runs_match(
+    assert!(
+        rebalances.iter().all(|&r| r >= 1),
+        "rebalances {rebalances:?}"
+    );
+    let _ = assert_split_runs_match(
         "dam break, Verlet, f32",
         &|| dam_break::<Verlet, f32>(PressureGradient::Conservative),
         0.15,
     );
-    assert_split_runs_match(
+    let _ = assert_split_runs_match(
         "dam break, corrected pressure gradient",
         &|| dam_break::<sphwave::integrator::Symplectic, f64>(PressureGradient::Corrected),
         0.1,
@@ -175,7 +188,7 @@ fn default_tank() -> (TankScene<f64, 2>, sphwave::solver::presets::DualSphysics2
 
 #[test]
 fn wave_tank_with_mdbc_and_a_paddle_split_over_ranks_is_bitwise_the_single_process_run() {
-    assert_split_runs_match("default tank, mDBC", &|| default_tank().1, 0.4);
+    let _ = assert_split_runs_match("default tank, mDBC", &|| default_tank().1, 0.4);
 }
 
 #[test]
@@ -245,7 +258,7 @@ fn a_3d_dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
                 .unwrap();
         s
     };
-    assert_split_runs_match("3D dam break", &make, 0.2);
+    let _ = assert_split_runs_match("3D dam break", &make, 0.2);
 }
 
 /// The default tank's gauge records to 0.6 s (sampled every 0.02 s), on `ranks` ranks
