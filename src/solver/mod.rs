@@ -496,22 +496,38 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// DualSPHysics applies it; Verlet: after the step), the pair loop is left as it is, and a
     /// run without shifting pays one `Option` test per step.
     pub fn apply_shifting(&mut self, dt: f64) {
-        let Some(state) = self.c.shifting.as_mut() else {
+        if self.c.shifting.is_none() {
             return;
-        };
+        }
+        // A split run's copies: the owners' state after the integrator.
+        partition::refresh_state(&mut self.c);
         // The grid needs positions inside the periodic box (see `CellList`).
         let dom = self.c.domain;
         wrap_positions(&mut self.c.particles.pos, &dom);
         // The pair loop's lists when they still hold every neighbour (the check is exact, so
-        // the choice does not depend on threads); else a grid on the current positions. The
-        // lists are not rebuilt here: the pair loop rebuilds them at its next evaluation.
-        let around = if self.c.list.needs_rebuild(&self.c.particles.pos) {
-            self.c.cells.build(&self.c.particles.pos);
-            shifting::Around::Cells(&self.c.cells)
+        // the choice does not depend on threads, nor, decided over the ranks of a split run,
+        // on the ranks); else a grid on the current positions. The lists are not rebuilt
+        // here: the pair loop rebuilds them at its next evaluation.
+        let mut stale = self.c.list.needs_rebuild(&self.c.particles.pos);
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            stale = crate::distributed::any(part.comm.as_ref(), stale, &mut part.scratch);
+        }
+        let c = &mut self.c;
+        let around = if stale {
+            c.cells.build(&c.particles.pos);
+            shifting::Around::Cells(&c.cells)
         } else {
-            shifting::Around::List(&self.c.list)
+            shifting::Around::List(&c.list)
         };
-        state.apply(&self.kernel, around, &mut self.c.particles, dt);
+        let Some(state) = c.shifting.as_mut() else {
+            return;
+        };
+        let dist = &mut c.dist;
+        state.apply(&self.kernel, around, &mut c.particles, dt, &mut |normal| {
+            if let Some(part) = dist.as_deref_mut() {
+                partition::refresh_vectors(part, normal);
+            }
+        });
     }
 
     /// Relaxes fluid velocities inside the damping zones after a step of `dt` (s).
@@ -589,9 +605,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// [`Solver::gather_particles`] collects the particles on rank 0.
     ///
     /// # Errors
-    /// A periodic x axis (slabs along a periodic axis are not supported); particle shifting
-    /// or active wave absorption on (their passes do not run over ranks yet); a solver
-    /// already distributed.
+    /// A periodic x axis (slabs along a periodic axis are not supported); active wave
+    /// absorption on (its paddle-face gauge does not run over ranks yet); a solver already
+    /// distributed.
     pub fn distribute(
         &mut self,
         comm: Box<dyn crate::distributed::Communicator>,
@@ -607,12 +623,6 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             return Err(ConfigError::invalid(
                 "domain.x",
                 "periodic along x: slabs are cut along x, which must be bounded",
-            ));
-        }
-        if self.c.shifting.is_some() {
-            return Err(ConfigError::invalid(
-                "shifting",
-                "particle shifting does not run over several processes yet",
             ));
         }
         if self.c.awas.is_some() {

@@ -336,6 +336,19 @@ pub(super) fn refresh_mdbc<T: Real, const D: usize>(c: &mut Common<T, D>) {
     }
 }
 
+/// Refreshes the copies' entries of the per-particle vectors `v` from their owners.
+pub(super) fn refresh_vectors<T: Real, const D: usize>(
+    part: &mut Partition,
+    v: &mut [Vector<T, D>],
+) {
+    part.send(D, |i, b| b.extend(v[i].iter().map(|c| c.to_f64_lossless())));
+    for (i, x) in part.received(D) {
+        for k in 0..D {
+            v[i][k] = T::lit(x[k]);
+        }
+    }
+}
+
 /// Refreshes the copies' Shepard sums from their owners.
 pub(super) fn refresh_shepard<T: Real, const D: usize>(c: &mut Common<T, D>) {
     let Some(part) = c.dist.as_deref_mut() else {
@@ -382,6 +395,9 @@ pub(super) fn resize_buffers<T: Real, const D: usize>(c: &mut Common<T, D>) {
     fit(&mut c.pairs, n, 0);
     if c.pressure_gradient == PressureGradient::Corrected {
         fit(&mut c.shepard, n, T::zero());
+    }
+    if let Some(sh) = c.shifting.as_mut() {
+        sh.resize(n);
     }
     if matches!(c.boundary, BoundaryMethod::Mdbc(_)) {
         fit(&mut c.ghost_pos, n, z);

@@ -284,6 +284,16 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
             + self.div_r.capacity() * std::mem::size_of::<T>()
     }
 
+    /// Sizes the buffers for `n` particles (a split run's count changes at a re-sort).
+    pub fn resize(&mut self, n: usize) {
+        self.vol.resize(n, T::zero());
+        self.shift.resize(n, Vector::<T, D>::zeros());
+        self.div_r.resize(n, T::zero());
+        if self.config.surface == SurfaceTreatment::Tangential {
+            self.normal.resize(n, Vector::<T, D>::zeros());
+        }
+    }
+
     pub fn new(config: Shifting, n: usize) -> Self {
         let tangential = config.surface == SurfaceTreatment::Tangential;
         Self {
@@ -309,6 +319,7 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
         around: Around<'_, T, D>,
         p: &mut Particles<T, D>,
         dt: f64,
+        between: &mut dyn FnMut(&mut [Vector<T, D>]),
     ) {
         let fluid_only = self.config.mode == ShiftMode::FluidOnly;
         self.vol
@@ -338,7 +349,7 @@ impl<T: Real, const D: usize> ShiftState<T, D> {
                 &mut self.div_r[..],
                 &mut self.normal[..],
             );
-            tangential(kernel, around, &params, (vol, pos, vel, kind), out);
+            tangential(kernel, around, &params, (vol, pos, vel, kind), out, between);
         } else {
             self.shift
                 .par_iter_mut()
@@ -426,6 +437,7 @@ fn tangential<T: Real, K: Kernel, const D: usize>(
     c: &Params<T>,
     (vol, pos, vel, kind): ShiftInputs<'_, T, D>,
     (shift, div_r, normal): ShiftOutputs<'_, T, D>,
+    between: &mut dyn FnMut(&mut [Vector<T, D>]),
 ) {
     let thr = c.thr;
     shift
@@ -448,6 +460,8 @@ fn tangential<T: Real, K: Kernel, const D: usize>(
                 *n = -*g / len;
             }
         });
+    // A split run: the copies' normals from their owners (the second pass reads them).
+    between(normal);
     let h = kernel.h();
     let (div_r, normal) = (&*div_r, &*normal);
     shift.par_iter_mut().enumerate().for_each(|(a, dr)| {
@@ -691,7 +705,7 @@ mod tests {
         let kernel = KernelContext::<f64, WendlandC2, 2>::new(2f64.sqrt() * dp).unwrap();
         let before = p.pos.clone();
         let mut st = ShiftState::<f64, 2>::new(Shifting::new(dp).unwrap(), p.len());
-        st.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3);
+        st.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3, &mut |_| {});
         let thr = Shifting::default_threshold(2);
         let (mut bulk_err, mut top_max, mut n_bulk, mut n_top) = (0.0f64, 0.0f64, 0, 0);
         for i in 0..p.len() {
@@ -753,9 +767,9 @@ mod tests {
             let config = Shifting::new(dp).unwrap().with_surface(surface);
             let mut q = p.clone();
             let mut by_cells = ShiftState::<f64, 2>::new(config, p.len());
-            by_cells.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3);
+            by_cells.apply(&kernel, Around::Cells(&cells), &mut p, 1e-3, &mut |_| {});
             let mut by_list = ShiftState::<f64, 2>::new(config, q.len());
-            by_list.apply(&kernel, Around::List(&list), &mut q, 1e-3);
+            by_list.apply(&kernel, Around::List(&list), &mut q, 1e-3, &mut |_| {});
             let clip = config.max_shift();
             let (mut dr, mut ddiv, mut moved) = (0.0f64, 0.0f64, 0);
             for i in 0..p.len() {

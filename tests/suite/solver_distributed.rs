@@ -12,7 +12,9 @@ use sphwave::kernel::{Kernel, SmoothingLength, WendlandC2};
 use sphwave::particles::Particles;
 use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Tait, Viscosity};
 use sphwave::scene::Tank;
-use sphwave::solver::{PressureGradient, SimulationError, Solver, SolverBuilder};
+use sphwave::solver::{
+    PressureGradient, Shifting, SimulationError, Solver, SolverBuilder, SurfaceTreatment,
+};
 use sphwave::tank::{TankScene, WaveTank};
 
 /// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
@@ -171,19 +173,41 @@ fn dam_break_split_over_ranks_is_bitwise_the_single_process_run() {
 /// The default wave tank (mDBC with the wall velocity, piston paddle, damping zone) for 1 s
 /// of paddle signal, with DualSPHysics's numerics (alpha 0.01), and its solver.
 fn default_tank() -> (TankScene<f64, 2>, sphwave::solver::presets::DualSphysics2d) {
+    shifted_tank(None)
+}
+
+/// [`default_tank`] with particle shifting `shifting` (none: without).
+fn shifted_tank(
+    shifting: Option<Shifting>,
+) -> (TankScene<f64, 2>, sphwave::solver::presets::DualSphysics2d) {
     let mut scene = WaveTank::<2>::default_case()
         .duration(1.0)
         .unwrap()
         .build::<f64>()
         .unwrap();
-    let s = scene
+    let mut b = scene
         .solver_builder()
         .unwrap()
         .viscosity(Artificial::new(0.01, 1.0).unwrap())
-        .diffusion(Fourtakas::new(0.1).unwrap())
-        .build()
-        .unwrap();
-    (scene, s)
+        .diffusion(Fourtakas::new(0.1).unwrap());
+    if let Some(sh) = shifting {
+        b = b.shifting(sh);
+    }
+    (scene, b.build().unwrap())
+}
+
+#[test]
+fn a_shifted_tank_split_over_ranks_is_bitwise_the_single_process_run() {
+    // Both surface treatments: the tangential one reads its neighbours' surface normals in a
+    // second pass, which a split run refreshes in between.
+    for surface in [SurfaceTreatment::Scaled, SurfaceTreatment::Tangential] {
+        let sh = Shifting::new(0.02).unwrap().with_surface(surface);
+        let _ = assert_split_runs_match(
+            &format!("default tank, shifting {surface:?}"),
+            &|| shifted_tank(Some(sh)).1,
+            0.3,
+        );
+    }
 }
 
 #[test]
