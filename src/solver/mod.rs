@@ -351,7 +351,24 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         let base = self.c.motions[m].position(&face, t)[0] - a.face_x();
         let gauge = a.gauge_at(base + s.offset_at(t));
         let swl = a.swl();
-        let eta = self.surface_elevation(&gauge).map(|z| z - swl);
+        // A split run: the rank whose slab holds the gauge measures, every rank uses it.
+        let x = gauge.horizontal()[0];
+        let mine = crate::probe::GaugeSource::measures_at(self, x);
+        let mut eta = if mine {
+            self.surface_elevation(&gauge).map(|z| z - swl)
+        } else {
+            None
+        };
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            let local = [f64::from(u8::from(mine)), eta.unwrap_or(f64::NAN)];
+            part.comm.all_gather(&local, &mut part.scratch);
+            eta = part
+                .scratch
+                .chunks_exact(2)
+                .find(|r| r[0] != 0.0)
+                .map(|r| r[1])
+                .filter(|v| !v.is_nan());
+        }
         if let Some((a, s)) = self.c.awas.as_mut() {
             s.update(a, t, eta);
         }
@@ -605,8 +622,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// [`Solver::gather_particles`] collects the particles on rank 0.
     ///
     /// # Errors
-    /// A periodic x axis (slabs along a periodic axis are not supported); active wave
-    /// absorption on (its paddle-face gauge does not run over ranks yet); a solver already
+    /// A periodic x axis (slabs along a periodic axis are not supported); a solver already
     /// distributed.
     pub fn distribute(
         &mut self,
@@ -623,12 +639,6 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             return Err(ConfigError::invalid(
                 "domain.x",
                 "periodic along x: slabs are cut along x, which must be bounded",
-            ));
-        }
-        if self.c.awas.is_some() {
-            return Err(ConfigError::invalid(
-                "awas",
-                "active wave absorption does not run over several processes yet",
             ));
         }
         let cells = &self.c.cells;

@@ -15,7 +15,7 @@ use sphwave::scene::Tank;
 use sphwave::solver::{
     PressureGradient, Shifting, SimulationError, Solver, SolverBuilder, SurfaceTreatment,
 };
-use sphwave::tank::{TankScene, WaveTank};
+use sphwave::tank::{Absorber, AwasSettings, TankScene, WaveTank};
 
 /// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
 /// distributed), gathered in id order; the step count; the slab rebalances.
@@ -330,4 +330,50 @@ fn gauges_of_a_split_tank_are_bitwise_the_single_process_records() {
             "{ranks} ranks: the gauge records differ from the single process's"
         );
     }
+}
+
+#[test]
+fn active_absorption_split_over_ranks_is_bitwise_the_single_process_run() {
+    // A regular wave against a reflecting end wall with AWAS from t = 0: the paddle's
+    // correction comes from the elevation at its face, measured by the rank that holds it.
+    let make = || {
+        let settings = AwasSettings::new().with_start(Some(0.0)).unwrap();
+        let mut scene = WaveTank::<2>::regular(0.04, 0.8)
+            .unwrap()
+            .depth(0.3)
+            .unwrap()
+            .dp(0.02)
+            .unwrap()
+            .absorber(Absorber::Wall { end: 1.5 })
+            .unwrap()
+            .awas(Some(settings))
+            .build::<f64>()
+            .unwrap();
+        let s: sphwave::solver::presets::DualSphysics2d = scene
+            .solver_builder()
+            .unwrap()
+            .viscosity(Artificial::new(0.01, 1.0).unwrap())
+            .diffusion(Fourtakas::new(0.1).unwrap())
+            .build()
+            .unwrap();
+        s
+    };
+    let _ = assert_split_runs_match("AWAS tank", &make, 0.4);
+    // Every rank holds the same absorption state as the single process (the paddle's rank
+    // measures and shares the elevation).
+    let state = |s: &sphwave::solver::presets::DualSphysics2d| {
+        let (_, st) = s.awas().unwrap();
+        (st.offset.to_bits(), st.speed.to_bits(), st.misses)
+    };
+    let mut one = make();
+    one.run_until(0.4, 0.4, |_| {}).unwrap();
+    let expect = state(&one);
+    assert_ne!(expect.0, 0f64.to_bits(), "the paddle was corrected");
+    let states = on_ranks(3, |comm| {
+        let mut s = make();
+        s.distribute(Box::new(comm)).unwrap();
+        s.run_until(0.4, 0.4, |_| {}).unwrap();
+        state(&s)
+    });
+    assert!(states.iter().all(|&st| st == expect), "{states:?} vs {expect:?}");
 }
