@@ -4,12 +4,16 @@
 //! the case (`Solver::distribute` with `MpiComm`); rank 0 gathers the particles, runs the
 //! case again alone, compares positions, velocities and densities bit for bit and prints
 //! `case=<name> ranks=<N> particles=<n> steps=<k> identical=<true|false> wall_s=<t>`
-//! (the split run's wall time); the exit status is 1 when they differ.
+//! (the split run's wall time) with `particle_steps_per_s` and rank 0's halo size
+//! (`rank0_copies`); the exit status is 1 when they differ. With `--time`, the split run
+//! alone (no comparison), for timings.
 //!
 //! Cases: `dambreak2d` (Koshizuka & Oka's column at a/dp = 20, DBC walls, Symplectic, f64,
 //! to 0.25 s: the surge crosses every slab), `tank2d` (the default wave tank, mDBC, the
 //! piston paddle and the damping zone, to 0.4 s), `dambreak3d` (a 3D column 0.1 x 0.1 x
-//! 0.2 m in a 0.4 x 0.1 x 0.3 m tank, dp = 0.01 m, to 0.1 s).
+//! 0.2 m in a 0.4 x 0.1 x 0.3 m tank, dp = 0.01 m, to 0.1 s), `still2d` (still water 0.4 m
+//! deep filling a 6.3 m tank, dp = 0.01 m, 27,000 particles, to 0.03 s: a long tank whose
+//! slabs hold equal work).
 
 use sphwave::Real;
 use sphwave::distributed::{Communicator, MpiComm};
@@ -74,6 +78,7 @@ fn compare<const D: usize, K, V, I, F, T>(
     comm: MpiComm,
     make: impl Fn() -> Solver<D, K, V, I, F, T>,
     t_end: f64,
+    compare_runs: bool,
 ) -> bool
 where
     K: Kernel,
@@ -92,16 +97,26 @@ where
     }
     let wall_s = wall.elapsed().as_secs_f64();
     let steps = s.stats().steps;
+    let (n, _) = s.particle_totals();
+    let pss = s.particle_steps_total() as f64 / wall_s;
+    let copies = s.slab().map_or(0, |sl| sl.copies);
     let Some(split) = s.gather_particles() else {
         return true;
     };
+    if !compare_runs {
+        println!(
+            "case={name} ranks={size} particles={n} steps={steps} wall_s={wall_s:.3} \
+             particle_steps_per_s={pss:.4e} rank0_copies={copies}"
+        );
+        return true;
+    }
     let mut one = make();
     one.run_until(t_end, t_end, |_| {}).unwrap();
     let whole = one.gather_particles().unwrap();
     let identical = bits(&split) == bits(&whole) && steps == one.stats().steps;
     println!(
-        "case={name} ranks={size} particles={} steps={steps} identical={identical} wall_s={wall_s:.3}",
-        split.len()
+        "case={name} ranks={size} particles={n} steps={steps} identical={identical} \
+         wall_s={wall_s:.3} particle_steps_per_s={pss:.4e} rank0_copies={copies}"
     );
     identical
 }
@@ -113,6 +128,8 @@ fn main() -> ExitCode {
         .position(|a| a == "--case")
         .and_then(|i| args.get(i + 1))
         .map_or("dambreak2d", String::as_str);
+    // `--time`: the split run only, for timings (no comparison).
+    let cmp = !args.iter().any(|a| a == "--time");
     let Some(comm) = MpiComm::init() else {
         eprintln!("MPI could not be initialised with serialized threading");
         return ExitCode::FAILURE;
@@ -123,16 +140,25 @@ fn main() -> ExitCode {
             comm,
             || dam_break::<2>([0.4, 0.3], [0.1, 0.2], 0.005),
             0.25,
+            cmp,
         ),
-        "tank2d" => compare(case, comm, tank2d, 0.4),
+        "tank2d" => compare(case, comm, tank2d, 0.4, cmp),
+        "still2d" => compare(
+            case,
+            comm,
+            || dam_break::<2>([6.3, 0.6], [6.3, 0.4], 0.01),
+            0.03,
+            cmp,
+        ),
         "dambreak3d" => compare(
             case,
             comm,
             || dam_break::<3>([0.4, 0.1, 0.3], [0.1, 0.1, 0.2], 0.01),
             0.1,
+            cmp,
         ),
         other => {
-            eprintln!("unknown case {other}: dambreak2d, tank2d or dambreak3d");
+            eprintln!("unknown case {other}: dambreak2d, tank2d, still2d or dambreak3d");
             false
         }
     };

@@ -2,7 +2,8 @@
 //! needs, behind an object-safe [`Communicator`], and the slabs themselves ([`Slabs`]).
 //!
 //! The solver ([`crate::solver::Solver::distribute`]) splits the tank along its long axis
-//! (x) into slabs of whole cell columns, one per rank, balanced by particle count. Each rank
+//! (x) into slabs of whole cell columns, one per rank, balanced by work (particles weighted
+//! by their pair counts). Each rank
 //! keeps the particles of its slab (it owns them: it integrates them) and copies of the
 //! particles of the columns around it that its owned particles' neighbour searches reach
 //! (the halo). The halo's state is refreshed from its owners before every pass that reads

@@ -436,9 +436,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             // A decomposition's re-sort: particles to their (new) owners, fresh copies.
             let cells = &self.c.cells;
             let istate = &mut self.istate;
-            part.redistribute(&mut self.c.particles, &mut |f| istate.arrays_mut(f), &|x| {
-                cells.column_of(x)
-            });
+            part.redistribute(
+                &mut self.c.particles,
+                &mut |f| istate.arrays_mut(f),
+                &|x| cells.column_of(x),
+                &self.c.pairs,
+            );
             partition::resize_buffers(&mut self.c);
         }
         let p = &self.c.particles;
@@ -614,11 +617,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     /// Splits the run over the ranks of `comm`: every rank must hold the same solver (built
     /// from the same case), and calls this once, before stepping. The tank is cut along x
-    /// into slabs of whole cell columns balanced by particle count; this rank keeps the
+    /// into slabs of whole cell columns balanced by particle count (by work, particles weighted
+    /// by their pair counts, at later re-sorts); this rank keeps the
     /// particles of its slab and, from then on, copies of its neighbours' particles within
     /// one search of its slab (see [`crate::distributed`]). Every step then gives each rank's
     /// own particles the state, bit for bit, that a single process gives them; the slabs
-    /// are rebalanced at a re-sort when the largest holds 10 % more than the mean.
+    /// are rebalanced at a re-sort when the largest holds 10 % more work (particles weighted
+    /// by their pair counts) than the mean.
     /// [`Solver::gather_particles`] collects the particles on rank 0.
     ///
     /// # Errors

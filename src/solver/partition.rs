@@ -35,8 +35,9 @@ fn route_to_halos(
 pub(super) type StateVisit<'a, T, const D: usize> =
     &'a mut dyn FnMut(&mut dyn FnMut(StateArrayMut<'_, T, D>));
 
-/// A rebalance moves slab bounds when the largest slab holds this much more than the mean
-/// (10 %); below it the slabs stay, so a rebalance is rare and a step pays only for a count.
+/// A rebalance moves slab bounds when the largest slab holds this much more work than the
+/// mean (10 %); below it the slabs stay, so a rebalance is rare and a re-sort pays only for a
+/// histogram.
 pub const REBALANCE_IMBALANCE: f64 = 0.1;
 
 /// This rank's part of a decomposition.
@@ -137,23 +138,29 @@ impl Partition {
     }
 
     /// The re-sort's exchange, on every rank at once: drops the copies, rebalances the slabs
-    /// if the largest holds more than [`REBALANCE_IMBALANCE`] over the mean, sends the
+    /// if the largest holds more work than [`REBALANCE_IMBALANCE`] over the mean, sends the
     /// owned particles that left the slab to their new owner, then the copies every other
-    /// rank's halo needs. The caller re-sorts and then calls [`Partition::set_routes`].
+    /// rank's halo needs. A particle's work is one plus its pair count of the last
+    /// evaluation, `pairs[i]` (a dam break's empty walls cost little, its water much;
+    /// `pairs` empty or zero: the particle count). The caller re-sorts and then calls
+    /// [`Partition::set_routes`].
     pub(super) fn redistribute<T: Real, const D: usize>(
         &mut self,
         p: &mut Particles<T, D>,
         istate: StateVisit<'_, T, D>,
         column: &dyn Fn(&Vector<T, D>) -> usize,
+        pairs: &[u32],
     ) {
-        self.drop_copies(p, istate);
-        // Rebalance on the global count per column.
+        // Rebalance on the global work per column.
         let columns = self.slabs.columns();
         self.hist.clear();
         self.hist.resize(columns, 0.0);
-        for x in &p.pos {
-            self.hist[column(x)] += 1.0;
+        for (i, x) in p.pos.iter().enumerate() {
+            if self.owned[i] {
+                self.hist[column(x)] += 1.0 + pairs.get(i).map_or(0.0, |&n| f64::from(n));
+            }
         }
+        self.drop_copies(p, istate);
         all_sum(self.comm.as_ref(), &self.hist, &mut self.global);
         self.counts.clear();
         self.counts.extend(self.global.iter().map(|&c| c as u64));

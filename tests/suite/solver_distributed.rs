@@ -375,5 +375,8 @@ fn active_absorption_split_over_ranks_is_bitwise_the_single_process_run() {
         s.run_until(0.4, 0.4, |_| {}).unwrap();
         state(&s)
     });
-    assert!(states.iter().all(|&st| st == expect), "{states:?} vs {expect:?}");
+    assert!(
+        states.iter().all(|&st| st == expect),
+        "{states:?} vs {expect:?}"
+    );
 }
