@@ -48,6 +48,8 @@ pub struct NeighbourList<T: Real, const D: usize> {
     x_ref: Vec<Vector<T, D>>,
     period: [T; D],
     builds: u64,
+    /// Built since creation or the last [`NeighbourList::reset`].
+    built: bool,
 }
 
 /// The neighbours of one particle, decoded from the difference code (see the module
@@ -114,6 +116,7 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
             x_ref: Vec::new(),
             period,
             builds: 0,
+            built: false,
         }
     }
 
@@ -162,6 +165,7 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         self.pairs = 0;
         self.x_ref.clear();
         self.builds = builds;
+        self.built = false;
     }
 
     /// Sets the build count (after a rebuild that restores a checkpoint).
@@ -217,8 +221,10 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
     /// True when the list must be rebuilt for `positions`: never built, another particle
     /// count, or some particle moved more than half the skin since the build (minimum image
     /// on periodic axes). The maximum is exact, so the answer does not depend on threads.
+    /// A list built on no particles needs no rebuild while there are none (a rank of a
+    /// split run whose slab is empty: it must not make every rank re-sort at every step).
     pub fn needs_rebuild(&self, positions: &[Vector<T, D>]) -> bool {
-        if self.x_ref.len() != positions.len() || self.x_ref.is_empty() {
+        if !self.built || self.x_ref.len() != positions.len() {
             return true;
         }
         let half = T::lit(0.5) * self.skin();
@@ -386,6 +392,7 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         self.x_ref.clear();
         self.x_ref.extend_from_slice(queries);
         self.builds += 1;
+        self.built = true;
     }
 }
 

@@ -380,3 +380,18 @@ fn active_absorption_split_over_ranks_is_bitwise_the_single_process_run() {
         "{states:?} vs {expect:?}"
     );
 }
+
+#[test]
+fn ranks_with_empty_slabs_keep_the_single_process_run() {
+    // 32 ranks for the dam break's 28 cell columns: some slabs hold no particle (their
+    // ranks must not make every rank re-sort at every step, which would change the lists'
+    // order); 0.03 s, about 600 steps.
+    let make = || dam_break::<sphwave::integrator::Symplectic, f64>(PressureGradient::Conservative);
+    let (whole, steps, _) = run(None, &make, 0.03).unwrap();
+    let (split, s, _) = run(Some(32), &make, 0.03).unwrap();
+    assert_eq!(s, steps);
+    assert!(
+        bits(&split) == bits(&whole),
+        "32 ranks: particles differ from one process's"
+    );
+}
