@@ -454,8 +454,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             StateArrayMut::Scalars(v) => scratch.permute_scalars(v, order),
         });
         if let Some(part) = self.c.dist.as_deref_mut() {
-            let owned: Vec<bool> = order.iter().map(|&i| part.owned[i]).collect();
-            part.owned = owned;
+            part.permute_owned(order);
             let cells = &self.c.cells;
             part.set_routes(&self.c.particles, &|x| cells.column_of(x));
         }

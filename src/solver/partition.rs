@@ -116,6 +116,14 @@ impl Partition {
         (self.slabs.range(self.comm.rank()), self.slabs.columns())
     }
 
+    /// Reorders the ownership flags like the particles (new index `k` holds old `order[k]`),
+    /// through a kept buffer (no allocation once grown).
+    pub(super) fn permute_owned(&mut self, order: &[usize]) {
+        self.keep.clear();
+        self.keep.extend(order.iter().map(|&i| self.owned[i]));
+        std::mem::swap(&mut self.owned, &mut self.keep);
+    }
+
     /// True when this rank's slab holds cell column `col`.
     pub(super) fn owns_column(&self, col: usize) -> bool {
         self.slabs.owner(col) == self.comm.rank()
