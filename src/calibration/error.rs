@@ -2,6 +2,7 @@
 
 use crate::ConfigError;
 use crate::calibration::history::History;
+use crate::calibration::state::StateError;
 
 /// Why a calibration stopped without a result.
 #[derive(Debug, thiserror::Error)]
@@ -26,6 +27,9 @@ pub enum CalibrationError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A state to continue from that does not belong to this calibration.
+    #[error(transparent)]
+    State(#[from] StateError),
     /// The maximum number of iterations was reached without meeting the tolerances; the full
     /// history of the iterations is kept.
     #[error(

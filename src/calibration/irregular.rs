@@ -33,10 +33,12 @@ use crate::calibration::flume::Flume;
 use crate::calibration::harmonics::{SecondOrderComparison, second_order_comparison};
 use crate::calibration::history::{ComponentState, History, Iteration};
 use crate::calibration::record::Record;
+use crate::calibration::regular::not_converged;
+use crate::calibration::state::{CalibrationState, Status, TargetKind, check_state, status_of};
 use crate::calibration::update::{amplitude_update, dominant_components, phase_update};
 use crate::spectral::{Window, analyse};
 use crate::wave::synthesis::{Band, Component, uniform_times};
-use crate::wave::{MotionSeries, wrap_phase};
+use crate::wave::{MotionSeries, PaddleConfig, wrap_phase};
 
 /// Options of an irregular-wave calibration. Build with [`IrregularConfig::new`] and change
 /// the public fields; they are checked when the calibration starts
@@ -233,47 +235,190 @@ pub fn calibrate_irregular<F: Flume + ?Sized>(
     target: &Record,
     config: &IrregularConfig,
 ) -> Result<IrregularCalibration, CalibrationError> {
-    config.validate()?;
-    if target.t0() < 0.0 {
-        return Err(ConfigError::out_of_range("target.t0", target.t0(), ">= 0").into());
+    let mut calibrator = IrregularCalibrator::new(*flume.paddle(), target, *config)?;
+    while calibrator.status() == Status::Next {
+        calibrator.step(flume)?;
     }
-    let paddle = *flume.paddle();
-    let targets = target_components(target, config.band)?;
-    let amplitudes: Vec<f64> = targets.iter().map(|c| c.amplitude).collect();
-    let dominant = dominant_components(&amplitudes, config.dominant_share);
-    let mut is_dominant = vec![false; targets.len()];
-    for &i in &dominant {
-        is_dominant[i] = true;
+    calibrator.finish()
+}
+
+/// An irregular-wave calibration one iteration at a time: the driver of
+/// [`calibrate_irregular`] with its state ([`CalibrationState`]) open, so that the iterations
+/// can run in separate processes (read the state, [`IrregularCalibrator::step`], write the
+/// state). Continued from its state, a calibration gives bit for bit the iterations of
+/// [`calibrate_irregular`].
+#[derive(Debug, Clone)]
+pub struct IrregularCalibrator {
+    paddle: PaddleConfig,
+    config: IrregularConfig,
+    /// The target components of the band.
+    targets: Vec<Component>,
+    /// Indices of the dominant ones.
+    dominant: Vec<usize>,
+    is_dominant: Vec<bool>,
+    /// Samples, spacing and start of the target record.
+    n: usize,
+    dt: f64,
+    t0: f64,
+    end_time: f64,
+    /// The paddle signal's sample times.
+    times: Vec<f64>,
+    state: CalibrationState,
+}
+
+impl IrregularCalibrator {
+    /// A calibration of the linear band of `target` on a flume with the wavemaker `paddle`,
+    /// before its first iteration (the input components are the targets).
+    ///
+    /// # Errors
+    /// [`CalibrationError::Config`] naming the bad field (of `config`, `band`, or `target`).
+    pub fn new(
+        paddle: PaddleConfig,
+        target: &Record,
+        config: IrregularConfig,
+    ) -> Result<Self, CalibrationError> {
+        let mut c = Self::with_state(
+            paddle,
+            target,
+            config,
+            CalibrationState {
+                kind: TargetKind::Irregular,
+                label: String::new(),
+                input: Vec::new(),
+                history: History::default(),
+            },
+        )?;
+        c.state.input = c.targets.clone();
+        Ok(c)
     }
-    let (n, dt, t0) = (target.len(), target.dt(), target.t0());
-    let dt_p = config.paddle_dt.unwrap_or(dt);
-    // Paddle samples 0, dt_p, ... up to (at least) the last target time.
-    let n_p = ((target.end_time() / dt_p) * (1.0 - 1e-12)).ceil() as usize + 1;
-    let times = uniform_times(n_p.max(2), dt_p, 0.0);
-    let mut input = targets.clone();
-    let mut history = History::default();
-    for index in 1..=config.max_iterations {
-        let motion = paddle.irregular_signal(&input, &times)?;
-        let record = flume
-            .run(&motion)
-            .map_err(|e| CalibrationError::flume(index, e))?;
-        let window = record
-            .resampled(t0, dt, n)
+
+    /// The calibration continued from `state` (written by an earlier process), with the same
+    /// paddle, target and options (`config.max_iterations` may be larger).
+    ///
+    /// # Errors
+    /// As [`IrregularCalibrator::new`]; [`CalibrationError::State`] when `state` is not of
+    /// this target (its kind, its components' frequencies, an iteration's targets or dominant
+    /// set differ).
+    pub fn resume(
+        paddle: PaddleConfig,
+        target: &Record,
+        config: IrregularConfig,
+        state: CalibrationState,
+    ) -> Result<Self, CalibrationError> {
+        let c = Self::with_state(paddle, target, config, state)?;
+        let targets: Vec<(Component, bool)> = c
+            .targets
+            .iter()
+            .copied()
+            .zip(c.is_dominant.iter().copied())
+            .collect();
+        check_state(&c.state, TargetKind::Irregular, &targets)?;
+        Ok(c)
+    }
+
+    fn with_state(
+        paddle: PaddleConfig,
+        target: &Record,
+        config: IrregularConfig,
+        state: CalibrationState,
+    ) -> Result<Self, CalibrationError> {
+        config.validate()?;
+        if target.t0() < 0.0 {
+            return Err(ConfigError::out_of_range("target.t0", target.t0(), ">= 0").into());
+        }
+        let targets = target_components(target, config.band)?;
+        let amplitudes: Vec<f64> = targets.iter().map(|c| c.amplitude).collect();
+        let dominant = dominant_components(&amplitudes, config.dominant_share);
+        let mut is_dominant = vec![false; targets.len()];
+        for &i in &dominant {
+            is_dominant[i] = true;
+        }
+        let dt_p = config.paddle_dt.unwrap_or(target.dt());
+        // Paddle samples 0, dt_p, ... up to (at least) the last target time.
+        let n_p = ((target.end_time() / dt_p) * (1.0 - 1e-12)).ceil() as usize + 1;
+        Ok(Self {
+            paddle,
+            config,
+            targets,
+            dominant,
+            is_dominant,
+            n: target.len(),
+            dt: target.dt(),
+            t0: target.t0(),
+            end_time: target.end_time(),
+            times: uniform_times(n_p.max(2), dt_p, 0.0),
+            state,
+        })
+    }
+
+    /// Where the calibration stands.
+    pub fn status(&self) -> Status {
+        status_of(&self.state.history, self.config.max_iterations)
+    }
+
+    /// The state: the next run's input and every iteration so far.
+    pub fn state(&self) -> &CalibrationState {
+        &self.state
+    }
+
+    /// Sets the state's label.
+    pub fn set_label(&mut self, label: impl Into<String>) {
+        self.state.label = label.into();
+    }
+
+    /// Every iteration so far.
+    pub fn history(&self) -> &History {
+        &self.state.history
+    }
+
+    /// Indices of the dominant components.
+    pub fn dominant(&self) -> &[usize] {
+        &self.dominant
+    }
+
+    /// The record of the last iteration at the target's sample times.
+    fn window(&self, record: &Record, index: usize) -> Result<Vec<f64>, CalibrationError> {
+        record
+            .resampled(self.t0, self.dt, self.n)
             .ok_or_else(|| CalibrationError::Record {
                 iteration: index,
                 reason: format!(
                     "the record ({} to {} s) does not cover the target's times ({} to {} s)",
                     record.t0(),
                     record.end_time(),
-                    t0,
-                    target.end_time()
+                    self.t0,
+                    self.end_time
                 ),
-            })?;
-        let analysis = analyse(&window, dt, t0, Window::Rectangular)?;
-        let output = analysis.band(config.band);
-        let mut components = Vec::with_capacity(targets.len());
+            })
+    }
+
+    /// The next iteration: runs the paddle signal of the current input components on
+    /// `flume`, analyses the record on the target's bins, and (when it misses the tolerances)
+    /// corrects every component. Returns the new status. On an error the state is left as it
+    /// was. A calibration that has converged, or has run `max_iterations` iterations, runs
+    /// nothing and returns its status.
+    ///
+    /// # Errors
+    /// [`CalibrationError::Flume`] when the run fails; [`CalibrationError::Record`] when its
+    /// record does not cover the target's times.
+    pub fn step<F: Flume + ?Sized>(&mut self, flume: &mut F) -> Result<Status, CalibrationError> {
+        if self.status() != Status::Next {
+            return Ok(self.status());
+        }
+        let index = self.state.history.len() + 1;
+        let motion = self
+            .paddle
+            .irregular_signal(&self.state.input, &self.times)?;
+        let record = flume
+            .run(&motion)
+            .map_err(|e| CalibrationError::flume(index, e))?;
+        let window = self.window(&record, index)?;
+        let analysis = analyse(&window, self.dt, self.t0, Window::Rectangular)?;
+        let output = analysis.band(self.config.band);
+        let mut components = Vec::with_capacity(self.targets.len());
         let (mut amp_err, mut phase_err) = (0.0f64, 0.0f64);
-        for (i, ((t, inp), out)) in targets.iter().zip(&input).zip(&output).enumerate() {
+        let rows = self.targets.iter().zip(&self.state.input).zip(&output);
+        for (i, ((t, inp), out)) in rows.enumerate() {
             let amplitude_error = if t.amplitude > 0.0 {
                 out.amplitude / t.amplitude - 1.0
             } else if out.amplitude == 0.0 {
@@ -282,7 +427,7 @@ pub fn calibrate_irregular<F: Flume + ?Sized>(
                 f64::INFINITY
             };
             let phase_error = wrap_phase(out.phase - t.phase);
-            if is_dominant[i] {
+            if self.is_dominant[i] {
                 amp_err = amp_err.max(amplitude_error.abs());
                 phase_err = phase_err.max(phase_error.abs());
             }
@@ -296,37 +441,24 @@ pub fn calibrate_irregular<F: Flume + ?Sized>(
                 output_phase: out.phase,
                 amplitude_error,
                 phase_error,
-                dominant: is_dominant[i],
+                dominant: self.is_dominant[i],
             });
         }
-        let converged = amp_err < config.amplitude_tolerance && phase_err < config.phase_tolerance;
-        if converged {
-            let second_order = second_order_comparison(&window, dt, t0, config.band, &paddle)?;
-            history.iterations.push(Iteration {
-                index,
-                paddle: motion,
-                record,
-                components,
-                amplitude_error: amp_err,
-                phase_error: phase_err,
-                converged,
-            });
-            return Ok(IrregularCalibration {
-                history,
-                dominant,
-                second_order,
-            });
+        let converged =
+            amp_err < self.config.amplitude_tolerance && phase_err < self.config.phase_tolerance;
+        if !converged {
+            let rows = self.state.input.iter_mut().zip(&self.targets).zip(&output);
+            for ((inp, t), out) in rows {
+                inp.amplitude = amplitude_update(
+                    inp.amplitude,
+                    t.amplitude,
+                    out.amplitude,
+                    self.config.max_amplitude_factor,
+                );
+                inp.phase = phase_update(inp.phase, t.phase, out.phase);
+            }
         }
-        for ((inp, t), out) in input.iter_mut().zip(&targets).zip(&output) {
-            inp.amplitude = amplitude_update(
-                inp.amplitude,
-                t.amplitude,
-                out.amplitude,
-                config.max_amplitude_factor,
-            );
-            inp.phase = phase_update(inp.phase, t.phase, out.phase);
-        }
-        history.iterations.push(Iteration {
+        self.state.history.iterations.push(Iteration {
             index,
             paddle: motion,
             record,
@@ -335,14 +467,26 @@ pub fn calibrate_irregular<F: Flume + ?Sized>(
             phase_error: phase_err,
             converged,
         });
+        Ok(self.status())
     }
-    let (amplitude_error, phase_error) = history
-        .last()
-        .map_or((f64::NAN, f64::NAN), |i| (i.amplitude_error, i.phase_error));
-    Err(CalibrationError::NotConverged {
-        iterations: history.len(),
-        amplitude_error,
-        phase_error,
-        history: Box::new(history),
-    })
+
+    /// The result when the last iteration converged, with its spectrum compared with
+    /// second-order theory.
+    ///
+    /// # Errors
+    /// [`CalibrationError::NotConverged`] with the history otherwise;
+    /// [`CalibrationError::Config`] when the comparison cannot be made.
+    pub fn finish(self) -> Result<IrregularCalibration, CalibrationError> {
+        let Some(last) = self.state.history.last().filter(|l| l.converged) else {
+            return Err(not_converged(self.state.history));
+        };
+        let window = self.window(&last.record, last.index)?;
+        let second_order =
+            second_order_comparison(&window, self.dt, self.t0, self.config.band, &self.paddle)?;
+        Ok(IrregularCalibration {
+            history: self.state.history,
+            dominant: self.dominant,
+            second_order,
+        })
+    }
 }

@@ -12,6 +12,10 @@
 //!   until the dominant components ([`dominant_components`]) meet the tolerances; the target is a
 //!   record or a [`FocusedGroup`] with its bound waves; the converged spectrum is compared with
 //!   second-order theory ([`second_order_comparison`]).
+//! - [`RegularCalibrator`], [`IrregularCalibrator`]: the same drivers one iteration at a time,
+//!   their [`CalibrationState`] (the next input and the history) written to and read from a
+//!   checksummed text file between iterations, so that each iteration can run in a process
+//!   (a batch job) of its own with the same results bit for bit.
 //! - [`History`]: every iteration (paddle signal, record, per-component target/input/output
 //!   amplitude and phase, errors), with CSV writers; [`CalibrationError::NotConverged`] keeps
 //!   it.
@@ -27,6 +31,7 @@ pub mod history;
 pub mod irregular;
 pub mod record;
 pub mod regular;
+pub mod state;
 pub mod surrogate;
 pub mod target;
 pub mod update;
@@ -38,10 +43,14 @@ pub use harmonics::{
 };
 pub use history::{ComponentState, History, Iteration};
 pub use irregular::{
-    IrregularCalibration, IrregularConfig, calibrate_irregular, target_components,
+    IrregularCalibration, IrregularCalibrator, IrregularConfig, calibrate_irregular,
+    target_components,
 };
 pub use record::Record;
-pub use regular::{RegularCalibration, RegularConfig, RegularTarget, calibrate_regular};
+pub use regular::{
+    RegularCalibration, RegularCalibrator, RegularConfig, RegularTarget, calibrate_regular,
+};
+pub use state::{CalibrationState, STATE_FORMAT_VERSION, StateError, Status, TargetKind};
 pub use surrogate::SurrogateFlume;
 pub use target::FocusedGroup;
 pub use update::{amplitude_update, dominant_components, phase_update};

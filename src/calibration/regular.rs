@@ -20,11 +20,12 @@ use crate::ConfigError;
 use crate::calibration::error::CalibrationError;
 use crate::calibration::flume::Flume;
 use crate::calibration::history::{ComponentState, History, Iteration};
+use crate::calibration::state::{CalibrationState, Status, TargetKind, check_state, status_of};
 use crate::calibration::update::{amplitude_update, phase_update};
 use crate::error::require_positive;
 use crate::spectral::{Window, analyse, whole_periods};
-use crate::wave::synthesis::uniform_times;
-use crate::wave::{MotionSeries, PaddleOrder, wrap_phase};
+use crate::wave::synthesis::{Component, uniform_times};
+use crate::wave::{MotionSeries, PaddleConfig, PaddleOrder, wrap_phase};
 
 /// The regular wave wanted at the control point: `(H/2) cos(2 pi t / T + phase)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -266,17 +267,165 @@ pub fn calibrate_regular<F: Flume + ?Sized>(
     target: &RegularTarget,
     config: &RegularConfig,
 ) -> Result<RegularCalibration, CalibrationError> {
-    target.validate()?;
-    config.validate(target.period)?;
-    let paddle = *flume.paddle();
-    let n = (config.duration / config.dt).round().max(2.0) as usize;
-    let times = uniform_times(n, config.dt, 0.0);
-    let a_tgt = 0.5 * target.height;
-    let (mut a_in, mut phi_in) = (a_tgt, wrap_phase(target.phase));
-    let mut history = History::default();
-    for index in 1..=config.max_iterations {
-        let motion =
-            paddle.regular_signal(2.0 * a_in, target.period, phi_in, config.order, &times)?;
+    let mut calibrator = RegularCalibrator::new(*flume.paddle(), *target, *config)?;
+    while calibrator.status() == Status::Next {
+        calibrator.step(flume)?;
+    }
+    calibrator.finish()
+}
+
+/// A regular-wave calibration one iteration at a time: the driver of [`calibrate_regular`]
+/// with its state ([`CalibrationState`]) open, so that the iterations can run in separate
+/// processes (a chain of batch jobs: read the state, [`RegularCalibrator::step`], write the
+/// state). Continued from its state, a calibration gives bit for bit the iterations of
+/// [`calibrate_regular`].
+///
+/// ```
+/// use sphwave::calibration::{RegularCalibrator, RegularConfig, RegularTarget, Status, SurrogateFlume};
+/// use sphwave::calibration::CalibrationState;
+/// use sphwave::wave::{PaddleConfig, PaddleKind};
+/// let paddle = PaddleConfig::new(PaddleKind::Piston, 1.0, 0.0, 3.0).unwrap().with_ramp(2.0).unwrap();
+/// let mut flume = SurrogateFlume::new(paddle).with_gain(0.8).unwrap();
+/// let target = RegularTarget::new(0.1, 1.0, 0.0).unwrap();
+/// let config = RegularConfig::new(20.0, 0.05);
+/// // One process: the first iteration, then the state is written out.
+/// let mut first = RegularCalibrator::new(paddle, target, config).unwrap();
+/// assert_eq!(first.step(&mut flume).unwrap(), Status::Next);
+/// let text = first.state().to_text();
+/// // Another process: the state read back, the second iteration.
+/// let state = CalibrationState::from_text(&text).unwrap();
+/// let mut second = RegularCalibrator::resume(paddle, target, config, state).unwrap();
+/// assert_eq!(second.step(&mut flume).unwrap(), Status::Converged);
+/// assert_eq!(second.finish().unwrap().iterations(), 2);
+/// ```
+#[derive(Debug, Clone)]
+pub struct RegularCalibrator {
+    paddle: PaddleConfig,
+    target: RegularTarget,
+    config: RegularConfig,
+    times: Vec<f64>,
+    state: CalibrationState,
+}
+
+impl RegularCalibrator {
+    /// A calibration of `target` on a flume with the wavemaker `paddle`, before its first
+    /// iteration (the input is the target itself).
+    ///
+    /// # Errors
+    /// [`CalibrationError::Config`] naming the bad field of `target` or `config`.
+    pub fn new(
+        paddle: PaddleConfig,
+        target: RegularTarget,
+        config: RegularConfig,
+    ) -> Result<Self, CalibrationError> {
+        let mut start = Self::target_component(&target)?;
+        start.phase = wrap_phase(start.phase);
+        let input = vec![start];
+        Self::with_state(
+            paddle,
+            target,
+            config,
+            CalibrationState {
+                kind: TargetKind::Regular,
+                label: String::new(),
+                input,
+                history: History::default(),
+            },
+        )
+    }
+
+    /// The calibration continued from `state` (written by an earlier process), with the same
+    /// paddle, target and options (`config.max_iterations` may be larger, to go on after a
+    /// calibration that did not converge).
+    ///
+    /// # Errors
+    /// [`CalibrationError::Config`] as [`RegularCalibrator::new`];
+    /// [`CalibrationError::State`] when `state` is not of this target (its kind, its
+    /// component's frequency, or an iteration's target amplitude or phase differ).
+    pub fn resume(
+        paddle: PaddleConfig,
+        target: RegularTarget,
+        config: RegularConfig,
+        state: CalibrationState,
+    ) -> Result<Self, CalibrationError> {
+        let t = Self::target_component(&target)?;
+        check_state(&state, TargetKind::Regular, &[(t, true)])?;
+        Self::with_state(paddle, target, config, state)
+    }
+
+    /// The target as the history records it (the phase as given, not wrapped).
+    fn target_component(target: &RegularTarget) -> Result<Component, CalibrationError> {
+        target.validate()?;
+        Ok(Component {
+            frequency: target.frequency(),
+            amplitude: 0.5 * target.height,
+            phase: target.phase,
+        })
+    }
+
+    fn with_state(
+        paddle: PaddleConfig,
+        target: RegularTarget,
+        config: RegularConfig,
+        state: CalibrationState,
+    ) -> Result<Self, CalibrationError> {
+        target.validate()?;
+        config.validate(target.period)?;
+        let n = (config.duration / config.dt).round().max(2.0) as usize;
+        Ok(Self {
+            paddle,
+            target,
+            config,
+            times: uniform_times(n, config.dt, 0.0),
+            state,
+        })
+    }
+
+    /// Where the calibration stands.
+    pub fn status(&self) -> Status {
+        status_of(&self.state.history, self.config.max_iterations)
+    }
+
+    /// The state: the next run's input and every iteration so far. Set its `label` with
+    /// [`RegularCalibrator::set_label`] before writing it, to recognise it when it is read back.
+    pub fn state(&self) -> &CalibrationState {
+        &self.state
+    }
+
+    /// Sets the state's label.
+    pub fn set_label(&mut self, label: impl Into<String>) {
+        self.state.label = label.into();
+    }
+
+    /// Every iteration so far.
+    pub fn history(&self) -> &History {
+        &self.state.history
+    }
+
+    /// The next iteration: runs the paddle signal of the current input on `flume`, analyses the
+    /// record, and (when it misses the tolerances) corrects the input. Returns the new status.
+    /// On an error the state is left as it was. A calibration that has converged, or has run
+    /// `max_iterations` iterations, runs nothing and returns its status.
+    ///
+    /// # Errors
+    /// [`CalibrationError::Flume`] when the run fails; [`CalibrationError::Record`] when its
+    /// record does not cover the analysis window; [`CalibrationError::Config`] when the
+    /// paddle signal cannot be built.
+    pub fn step<F: Flume + ?Sized>(&mut self, flume: &mut F) -> Result<Status, CalibrationError> {
+        if self.status() != Status::Next {
+            return Ok(self.status());
+        }
+        let (target, config) = (&self.target, &self.config);
+        let index = self.state.history.len() + 1;
+        let a_tgt = 0.5 * target.height;
+        let (a_in, phi_in) = (self.state.input[0].amplitude, self.state.input[0].phase);
+        let motion = self.paddle.regular_signal(
+            2.0 * a_in,
+            target.period,
+            phi_in,
+            config.order,
+            &self.times,
+        )?;
         let record = flume
             .run(&motion)
             .map_err(|e| CalibrationError::flume(index, e))?;
@@ -289,7 +438,7 @@ pub fn calibrate_regular<F: Flume + ?Sized>(
         let phase_err = wrap_phase(phi_out - target.phase);
         let converged = amplitude_error < config.tolerance
             && (!config.correct_phase || phase_err.abs() < config.phase_tolerance);
-        history.iterations.push(Iteration {
+        self.state.history.iterations.push(Iteration {
             index,
             paddle: motion,
             record,
@@ -309,23 +458,41 @@ pub fn calibrate_regular<F: Flume + ?Sized>(
             phase_error: phase_err.abs(),
             converged,
         });
-        if converged {
+        if !converged {
+            let input = &mut self.state.input[0];
+            input.amplitude = amplitude_update(a_in, a_tgt, a_out, config.max_amplitude_factor);
+            if config.correct_phase {
+                input.phase = phase_update(phi_in, target.phase, phi_out);
+            }
+        }
+        Ok(self.status())
+    }
+
+    /// The result: the calibration when the last iteration converged.
+    ///
+    /// # Errors
+    /// [`CalibrationError::NotConverged`] with the history otherwise (also before the first
+    /// iteration, with an empty history).
+    pub fn finish(self) -> Result<RegularCalibration, CalibrationError> {
+        let history = self.state.history;
+        if history.last().is_some_and(|l| l.converged) {
             return Ok(RegularCalibration { history });
         }
-        a_in = amplitude_update(a_in, a_tgt, a_out, config.max_amplitude_factor);
-        if config.correct_phase {
-            phi_in = phase_update(phi_in, target.phase, phi_out);
-        }
+        Err(not_converged(history))
     }
+}
+
+/// The error of a calibration that ended without converging, with its history.
+pub(crate) fn not_converged(history: History) -> CalibrationError {
     let last = history
         .last()
         .map_or((f64::NAN, f64::NAN), |i| (i.amplitude_error, i.phase_error));
-    Err(CalibrationError::NotConverged {
+    CalibrationError::NotConverged {
         iterations: history.len(),
         amplitude_error: last.0,
         phase_error: last.1,
         history: Box::new(history),
-    })
+    }
 }
 
 /// First-harmonic amplitude and phase of the record over the stationary window.

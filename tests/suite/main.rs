@@ -3,6 +3,7 @@
 //! minutes longer).
 
 mod calibration_sph;
+mod calibration_state;
 mod calibration_surrogate;
 mod cli;
 mod cli_bad_input;
