@@ -7,6 +7,7 @@ mod calibration_state;
 mod calibration_surrogate;
 mod cli;
 mod cli_bad_input;
+mod cli_calibrate_chain;
 mod cli_checkpoint;
 mod cli_precision;
 mod cli_scheduler;

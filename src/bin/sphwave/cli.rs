@@ -92,6 +92,20 @@ pub enum Command {
     Calibrate {
         /// Case file (TOML) with a [calibration] section.
         case: PathBuf,
+        /// Run one iteration: the next one of the calibration in --out (its
+        /// calibration/state.txt), or the first one of a new calibration; exit code 0 also
+        /// when more iterations are to run, and at once when the calibration has converged.
+        #[arg(long)]
+        step: bool,
+        /// Write the calibration as a chain of Slurm jobs, one iteration each, instead of
+        /// running it: --emit slurm DIR (see docs/scheduler.md).
+        #[arg(
+            long,
+            num_args = 2,
+            value_names = ["FORMAT", "DIR"],
+            conflicts_with = "step"
+        )]
+        emit: Option<Vec<String>>,
     },
     /// The default case file.
     Case {

@@ -9,6 +9,8 @@
 //! sphwave study CASE --vary dp=0.02,0.015 --emit slurm DIR   # a Slurm job array, one task a row
 //! sphwave study --collect DIR   # study.csv of the rows that ran
 //! sphwave calibrate CASE
+//! sphwave calibrate CASE --step --out DIR       # the next iteration of the calibration in DIR
+//! sphwave calibrate CASE --emit slurm DIR       # a chain of Slurm jobs, one iteration each
 //! sphwave case --print          # the default case, to start one's own
 //! ```
 //! Global options: `--out DIR` (default `out/`; a folder that holds a previous run's files is
@@ -25,6 +27,7 @@
 //! collected), 130 interrupted (a checkpoint written).
 
 mod calibrate;
+mod calibrate_chain;
 mod case;
 mod checkpoint;
 mod cli;
@@ -117,11 +120,19 @@ fn command(cli: &Cli) -> Result<(), CliError> {
              emits) a study, `sphwave study --collect DIR` gathers an emitted one"
                 .into(),
         )),
-        Command::Calibrate { case } => {
-            let (c, base, _) = load(Some(case))?;
+        Command::Calibrate { case, step, emit } => {
+            let (c, base, stem) = load(Some(case))?;
             let (plan, est) = check(&c, &base, cli)?;
             report(cli, &plan.name, &plan, &est);
-            calibrate::calibrate(&plan, &cli.out, cli.force, cli.json, &opts)
+            if let Some(e) = emit {
+                return calibrate_chain::emit(&c, &plan, case, &base, &stem, e, cli);
+            }
+            let mode = if *step {
+                calibrate::Mode::Step
+            } else {
+                calibrate::Mode::All
+            };
+            calibrate::calibrate(&plan, &cli.out, cli.force, cli.json, &opts, mode)
         }
     }
 }

@@ -63,12 +63,12 @@ pub fn safe_name(name: &str) -> bool {
 }
 
 /// `s` quoted for the shell (single quotes).
-fn sh_quote(s: &str) -> String {
+pub fn sh_quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', r"'\''"))
 }
 
 /// `path` made absolute and written as UTF-8, or the problem named after `what`.
-fn absolute(path: &Path, what: &str) -> Result<String, CliError> {
+pub fn absolute(path: &Path, what: &str) -> Result<String, CliError> {
     let abs = std::fs::canonicalize(path)
         .or_else(|_| std::path::absolute(path))
         .map_err(|e| CliError::Usage(format!("{what} {}: {e}", path.display())))?;
@@ -111,14 +111,32 @@ fn row_text(
     end_time: Option<f64>,
 ) -> Result<String, CliError> {
     let name = &variant.name;
+    let from = absolute(case_path, "CASE").unwrap_or_else(|_| case_path.display().to_string());
+    complete_case_text(
+        variant,
+        base,
+        end_time,
+        &format!(
+            "# sphwave study row `{name}` of {from}, written by `sphwave study --emit slurm`.\n\
+             # Complete on its own: `sphwave run {name}.toml` runs this row.\n"
+        ),
+    )
+}
+
+/// The text of a case file complete on its own (`header`, then `variant`'s case with its
+/// relative paths made absolute and `end_time` from the command line), checked to give the
+/// variant's plan when read back.
+pub fn complete_case_text(
+    variant: &Variant,
+    base: &Path,
+    end_time: Option<f64>,
+    header: &str,
+) -> Result<String, CliError> {
+    let name = &variant.name;
     let c = row_case(variant, base, end_time)?;
     let body = toml::to_string(&c)
         .map_err(|e| CliError::Io(format!("{name}: the case cannot be written as TOML: {e}")))?;
-    let from = absolute(case_path, "CASE").unwrap_or_else(|_| case_path.display().to_string());
-    let text = format!(
-        "# sphwave study row `{name}` of {from}, written by `sphwave study --emit slurm`.\n\
-         # Complete on its own: `sphwave run {name}.toml` runs this row.\n{body}"
-    );
+    let text = format!("{header}{body}");
     // Read back as `sphwave run` will read it: the same plan as the study's (the warnings
     // aside, which name where the end time came from).
     let back = crate::case::parse(&text)
@@ -214,9 +232,9 @@ exec "$sphwave" run "$dir/rows/$row.toml" --out "$dir/runs/$row" --force --threa
     }
 }
 
-/// The previous emit's (or collect's) files at the top of `dir`.
-fn previous(dir: &Path) -> Vec<String> {
-    EMITTED
+/// The previous emit's (or collect's) files at the top of `dir`: those of `names` there.
+pub fn previous(dir: &Path, names: &[&str]) -> Vec<String> {
+    names
         .iter()
         .filter(|n| dir.join(n).exists())
         .map(|n| n.to_string())
@@ -224,7 +242,7 @@ fn previous(dir: &Path) -> Vec<String> {
 }
 
 /// Removes the previous emit's files from `dir` (`--force`).
-fn remove_previous(dir: &Path, found: &[String]) -> Result<(), CliError> {
+pub fn remove_previous(dir: &Path, found: &[String]) -> Result<(), CliError> {
     for n in found {
         let p = dir.join(n);
         let r = if p.is_dir() {
@@ -235,6 +253,50 @@ fn remove_previous(dir: &Path, found: &[String]) -> Result<(), CliError> {
         r.map_err(|e| CliError::Io(format!("{}: {e}", p.display())))?;
     }
     Ok(())
+}
+
+/// Makes the script `path` executable (on Unix).
+pub fn executable(path: &Path) -> Result<(), CliError> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
+            .map_err(|e| CliError::Io(format!("{}: {e}", path.display())))?;
+    }
+    #[cfg(not(unix))]
+    let _ = path;
+    Ok(())
+}
+
+/// The format of `--emit FORMAT DIR`, checked (`slurm`), and `DIR`.
+pub fn emit_args(emit: &[String]) -> Result<(&str, &str), CliError> {
+    let [format, dir] = emit else {
+        return Err(CliError::Usage(
+            "--emit: must be FORMAT DIR (e.g. --emit slurm study_dir)".into(),
+        ));
+    };
+    if !FORMATS.contains(&format.as_str()) {
+        return Err(CliError::Usage(format!(
+            "--emit {format}: unknown format, must be one of {}",
+            FORMATS.join(", ")
+        )));
+    }
+    Ok((format, dir))
+}
+
+/// `dir` made absolute, refused when it holds what `#SBATCH` lines cannot carry.
+pub fn script_dir(dir: &Path) -> Result<String, CliError> {
+    let abs_dir = absolute(dir, "--emit slurm")?;
+    if abs_dir
+        .chars()
+        .any(|c| c.is_whitespace() || c.is_control() || "%\"'\\".contains(c))
+    {
+        return Err(CliError::Usage(format!(
+            "--emit slurm {abs_dir}: the path holds a space, a quote, a backslash or a `%`, \
+             which #SBATCH lines do not carry; choose another folder"
+        )));
+    }
+    Ok(abs_dir)
 }
 
 /// `sphwave study CASE --vary ... --emit FORMAT DIR`: see the [module documentation](self).
@@ -249,28 +311,9 @@ pub fn emit(
     emit: &[String],
     cli: &Cli,
 ) -> Result<(), CliError> {
-    let [format, dir] = emit else {
-        return Err(CliError::Usage(
-            "--emit: must be FORMAT DIR (e.g. --emit slurm study_dir)".into(),
-        ));
-    };
-    if !FORMATS.contains(&format.as_str()) {
-        return Err(CliError::Usage(format!(
-            "--emit {format}: unknown format, must be one of {}",
-            FORMATS.join(", ")
-        )));
-    }
+    let (_, dir) = emit_args(emit)?;
     let dir_arg = PathBuf::from(dir);
-    let abs_dir = absolute(&dir_arg, "--emit slurm")?;
-    if abs_dir
-        .chars()
-        .any(|c| c.is_whitespace() || c.is_control() || "%\"'\\".contains(c))
-    {
-        return Err(CliError::Usage(format!(
-            "--emit slurm {abs_dir}: the path holds a space, a quote, a backslash or a `%`, \
-             which #SBATCH lines do not carry; choose another folder"
-        )));
-    }
+    let abs_dir = script_dir(&dir_arg)?;
     let variants = variants(case, base, stem, design, cli)?;
     let mut problems = Vec::new();
     for (i, v) in variants.iter().enumerate() {
@@ -310,7 +353,7 @@ pub fn emit(
     .text();
     // Everything is valid: from here on files are written.
     let root_path = PathBuf::from(&abs_dir);
-    let found = previous(&root_path);
+    let found = previous(&root_path, EMITTED);
     if !found.is_empty() {
         if !cli.force {
             return Err(CliError::Usage(format!(
@@ -337,12 +380,7 @@ pub fn emit(
     })?;
     root.write("study.sbatch", |w| Ok(w.write_all(script.as_bytes())?))?;
     let sbatch = root_path.join("study.sbatch");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&sbatch, std::fs::Permissions::from_mode(0o755))
-            .map_err(|e| CliError::Io(format!("{}: {e}", sbatch.display())))?;
-    }
+    executable(&sbatch)?;
     for d in ["runs", "logs"] {
         let p = root_path.join(d);
         std::fs::create_dir_all(&p).map_err(|e| CliError::Io(format!("{}: {e}", p.display())))?;
