@@ -6,7 +6,8 @@
 #     default tank with mDBC and the paddle, a 3D dam break), compared in the example.
 #  2. `mpirun -np N sphwave run`: gauges.csv, analysis.csv and the VTK snapshots of the
 #     default case, the dam-break case and the 3D flume case, compared with `cmp` against a
-#     run without mpirun.
+#     run without mpirun, and the summary's steps, particles and pair interactions (summed
+#     over the ranks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # One thread per rank: the ranks already oversubscribe the cores.
@@ -33,6 +34,12 @@ for spec in "default::1.0" "dam_break:cases/dam_break.toml:0.3" "flume_3d:cases/
         for f in $files; do
             cmp "$tmp/$name-1/$f" "$tmp/$name-$np/$f"
         done
-        echo "sphwave run $name to $end s on $np ranks: $(echo $files | wc -w) files identical to one process"
+        # The run statistics summed over the ranks: the single process's counts.
+        for key in steps particles pair_interactions; do
+            a=$(grep -m1 "^  \"$key\":" "$tmp/$name-1/summary.json")
+            b=$(grep -m1 "^  \"$key\":" "$tmp/$name-$np/summary.json")
+            [ "$a" = "$b" ] || { echo "summary $key: $a (1 process) vs $b ($np ranks)"; exit 1; }
+        done
+        echo "sphwave run $name to $end s on $np ranks: $(echo $files | wc -w) files identical to one process, steps, particles and pair interactions too"
     done
 done

@@ -37,6 +37,8 @@ pub trait DynSolver<T: Real, const D: usize> {
     fn particle_totals(&self) -> (usize, usize);
     /// [`Solver::particle_steps_total`].
     fn particle_steps_total(&self) -> u64;
+    /// [`Solver::stats_total`].
+    fn stats_total(&self) -> RunStats;
     /// Samples every gauge of `rec` at the current state ([`GaugeRecorder::sample`]).
     fn sample(&self, rec: &mut GaugeRecorder<T, D>);
     /// [`Solver::save_state`].
@@ -105,6 +107,10 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
 
     fn particle_steps_total(&self) -> u64 {
         Solver::particle_steps_total(self)
+    }
+
+    fn stats_total(&self) -> RunStats {
+        Solver::stats_total(self)
     }
 
     fn sample(&self, rec: &mut GaugeRecorder<T, D>) {

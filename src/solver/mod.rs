@@ -745,6 +745,61 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         crate::distributed::all_sum(part.comm.as_ref(), &[own as f64], &mut sum);
         sum[0] as u64
     }
+
+    /// The run's statistics over every rank of a split run (a collective call: every rank
+    /// calls it at the same point); in one process, [`Solver::stats`].
+    ///
+    /// Counts of work done per particle (`particle_steps`, `pair_interactions`) are summed
+    /// over the ranks: each rank counts its own particles only, so the sums are the counts
+    /// of the same run in one process. The decisions taken over all ranks (`steps`,
+    /// `interaction_passes`, `neighbour_builds`, `dt_min`, `dt_max`) are every rank's.
+    /// `wall_s` and `phases` are those of the slowest rank (the largest `wall_s`; the lowest
+    /// rank of a tie), whose phases still add up to its `wall_s`.
+    pub fn stats_total(&self) -> RunStats {
+        let own = self.c.stats;
+        let Some(part) = self.c.dist.as_deref() else {
+            return own;
+        };
+        let p = own.phases;
+        let local = [
+            own.particle_steps as f64,
+            own.pair_interactions as f64,
+            own.wall_s,
+            p.neighbours,
+            p.mdbc,
+            p.pack,
+            p.pairs,
+            p.integrate,
+            p.shifting,
+            p.damping,
+            p.check,
+        ];
+        let n = local.len();
+        let mut all = Vec::with_capacity(n * part.comm.size());
+        part.comm.all_gather(&local, &mut all);
+        let ranks = all.len() / n;
+        let rank = |r: usize| &all[r * n..(r + 1) * n];
+        let slowest = (1..ranks).fold(0, |m, r| if rank(r)[2] > rank(m)[2] { r } else { m });
+        // Integer counts below 2^53 cross as f64 exactly.
+        let sum = |k: usize| (0..ranks).map(|r| rank(r)[k] as u64).sum::<u64>();
+        let w = rank(slowest);
+        RunStats {
+            particle_steps: sum(0),
+            pair_interactions: sum(1),
+            wall_s: w[2],
+            phases: PhaseTimes {
+                neighbours: w[3],
+                mdbc: w[4],
+                pack: w[5],
+                pairs: w[6],
+                integrate: w[7],
+                shifting: w[8],
+                damping: w[9],
+                check: w[10],
+            },
+            ..own
+        }
+    }
 }
 
 /// One rank's slab of a split run ([`Solver::slab`]).

@@ -13,12 +13,63 @@ use sphwave::particles::Particles;
 use sphwave::physics::{Artificial, DensityDiffusion, Fourtakas, Tait, Viscosity};
 use sphwave::scene::Tank;
 use sphwave::solver::{
-    PressureGradient, Shifting, SimulationError, Solver, SolverBuilder, SurfaceTreatment,
+    PressureGradient, RunStats, Shifting, SimulationError, Solver, SolverBuilder, SurfaceTreatment,
 };
 use sphwave::tank::{Absorber, AwasSettings, TankScene, WaveTank};
 
 /// The particles of `make()` run to `t_end` on `ranks` ranks (`None`: in one process, not
-/// distributed), gathered in id order; the step count; the slab rebalances.
+/// distributed), gathered in id order; the step count; the slab rebalances; the statistics
+/// over the ranks (`Solver::stats_total`), checked to be the same on every rank.
+fn run_stats<const D: usize, K, V, I, F, T>(
+    ranks: Option<usize>,
+    make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
+    t_end: f64,
+) -> Result<(Particles<T, D>, u64, u64, RunStats), SimulationError>
+where
+    K: Kernel,
+    V: Viscosity,
+    I: Integrator,
+    F: DensityDiffusion,
+    T: Real,
+{
+    let Some(n) = ranks else {
+        let mut s = make();
+        s.run_until(t_end, t_end, |_| {})?;
+        assert_eq!(s.stats_total(), *s.stats());
+        return Ok((
+            s.gather_particles().unwrap(),
+            s.stats().steps,
+            0,
+            *s.stats(),
+        ));
+    };
+    let results = on_ranks(n, |comm| {
+        let mut s = make();
+        s.distribute(Box::new(comm)).unwrap();
+        let r = s.run_until(t_end, t_end, |_| {});
+        let total = s.stats_total();
+        (
+            r,
+            s.gather_particles(),
+            s.stats().steps,
+            s.slab().unwrap(),
+            total,
+        )
+    });
+    let mut out = None;
+    let first = results[0].4;
+    for (r, p, steps, slab, total) in results {
+        r?;
+        println!("  {n} ranks: {slab:?}");
+        assert_eq!(total, first, "{n} ranks: stats_total differs between ranks");
+        if let Some(p) = p {
+            out = Some((p, steps, slab.rebalances, total));
+        }
+    }
+    Ok(out.expect("rank 0 gathers the particles"))
+}
+
+/// [`run_stats`] without the statistics.
 fn run<const D: usize, K, V, I, F, T>(
     ranks: Option<usize>,
     make: &(dyn Fn() -> Solver<D, K, V, I, F, T> + Sync),
@@ -31,26 +82,7 @@ where
     F: DensityDiffusion,
     T: Real,
 {
-    let Some(n) = ranks else {
-        let mut s = make();
-        s.run_until(t_end, t_end, |_| {})?;
-        return Ok((s.gather_particles().unwrap(), s.stats().steps, 0));
-    };
-    let results = on_ranks(n, |comm| {
-        let mut s = make();
-        s.distribute(Box::new(comm)).unwrap();
-        let r = s.run_until(t_end, t_end, |_| {});
-        (r, s.gather_particles(), s.stats().steps, s.slab().unwrap())
-    });
-    let mut out = None;
-    for (r, p, steps, slab) in results {
-        r?;
-        println!("  {n} ranks: {slab:?}");
-        if let Some(p) = p {
-            out = Some((p, steps, slab.rebalances));
-        }
-    }
-    Ok(out.expect("rank 0 gathers the particles"))
+    run_stats(ranks, make, t_end).map(|(p, s, r, _)| (p, s, r))
 }
 
 /// `f(comm)` on `n` ranks, each on its own thread with its own one-thread rayon pool (a rank
@@ -100,14 +132,31 @@ where
     F: DensityDiffusion,
     T: Real,
 {
-    let (whole, steps, _) = run(None, make, t_end).unwrap();
+    let (whole, steps, _, stats) = run_stats(None, make, t_end).unwrap();
     let reference = bits(&whole);
     let mut rebalances = [0; 2];
     for ranks in 1..=3 {
-        let (p, s, r) = run(Some(ranks), make, t_end).unwrap();
+        let (p, s, r, total) = run_stats(Some(ranks), make, t_end).unwrap();
         if ranks > 1 {
             rebalances[ranks - 2] = r;
         }
+        // The run's statistics over the ranks: the single process's counts exactly.
+        let counts = |s: &RunStats| {
+            (
+                s.steps,
+                s.particle_steps,
+                s.pair_interactions,
+                s.interaction_passes,
+                s.neighbour_builds,
+                s.dt_min.to_bits(),
+                s.dt_max.to_bits(),
+            )
+        };
+        assert_eq!(
+            counts(&total),
+            counts(&stats),
+            "{name}, {ranks} ranks: statistics over the ranks"
+        );
         assert_eq!(
             p.len(),
             whole.len(),

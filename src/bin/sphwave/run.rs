@@ -313,12 +313,9 @@ impl Simulate<'_> {
         if let Some(e) = io_error {
             return Err(e);
         }
-        let st = solver.stats();
-        let pss = if split {
-            solver.particle_steps_total() as f64 / st.wall_s
-        } else {
-            st.particle_steps_per_s()
-        };
+        // Over every rank of a split run: the work summed, the slowest rank's wall time.
+        let st = solver.stats_total();
+        let pss = st.particle_steps_per_s();
         let labels: Vec<String> = rec.labels().iter().map(|s| s.to_string()).collect();
         let columns = (0..labels.len())
             .map(|i| rec.column(i).unwrap_or(&[]).to_vec())
@@ -329,6 +326,7 @@ impl Simulate<'_> {
             steps: st.steps,
             wall_s: st.wall_s,
             pss,
+            pair_interactions: st.pair_interactions,
             times: rec.times().to_vec(),
             labels,
             columns,
@@ -433,6 +431,8 @@ pub fn run_plan(
         "steps": sim.steps,
         "wall_s": sim.wall_s,
         "particle_steps_per_s": sim.pss,
+        "pair_interactions": sim.pair_interactions,
+        "pair_interactions_per_s": if sim.wall_s > 0.0 { sim.pair_interactions as f64 / sim.wall_s } else { 0.0 },
         "end_time": plan.end_time,
         "simulated_time": sim.times.last().copied().unwrap_or(0.0),
         "files": out.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),

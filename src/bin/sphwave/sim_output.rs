@@ -14,6 +14,8 @@ pub struct SimOutput {
     pub wall_s: f64,
     /// Particle-steps per second.
     pub pss: f64,
+    /// Particle-pair interactions computed (over every rank of a split run).
+    pub pair_interactions: u64,
     /// Sample times (s).
     pub times: Vec<f64>,
     /// Column labels.
