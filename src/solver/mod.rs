@@ -647,17 +647,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         }
         let cells = &self.c.cells;
         let column = |x: &Vector<T, D>| cells.column_of(x);
-        // Halo: the columns a search reaches, plus those between a boundary particle and its
-        // mDBC ghost node (and one more, as a moving body carries its nodes across columns).
+        // Each rank's halo (set at every re-sort): the columns a search reaches, plus those
+        // between its boundary particles and their mDBC ghost nodes.
         let p = &self.c.particles;
-        let ghost_cols = (0..p.len())
-            .filter(|&i| p.kind[i].is_boundary() && p.normal[i] != Vector::<T, D>::zeros())
-            .map(|i| column(&p.pos[i]).abs_diff(column(&(p.pos[i] + p.normal[i]))) + 1)
-            .max()
-            .unwrap_or(0);
-        let halo = cells.search_cells() + ghost_cols;
         let columns = cells.cells_per_axis()[0];
-        let mut part = partition::Partition::new(comm, p, columns, &column, halo);
+        let search = cells.search_cells();
+        let mut part = partition::Partition::new(comm, p, columns, &column, search);
         let istate = &mut self.istate;
         part.drop_copies(&mut self.c.particles, &mut |f| istate.arrays_mut(f));
         self.c.dist = Some(Box::new(part));
@@ -676,6 +671,7 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             SlabInfo {
                 columns,
                 of,
+                halo_columns: d.halo_columns(),
                 copies: d.copies().len(),
                 rebalances: d.rebalances,
             }
@@ -809,6 +805,9 @@ pub struct SlabInfo {
     pub columns: std::ops::Range<usize>,
     /// The grid's columns along x.
     pub of: usize,
+    /// The columns of copies on either side of the slab: the search's, plus (for a slab
+    /// with mDBC walls) those between its wall particles and their ghost nodes and one more.
+    pub halo_columns: usize,
     /// The copies of other ranks' particles the rank holds (its halo).
     pub copies: usize,
     /// How many times the slabs were rebalanced.

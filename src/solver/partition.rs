@@ -13,17 +13,17 @@ use crate::integrator::StateArrayMut;
 use crate::particles::{ParticleKind, Particles};
 use crate::real::Real;
 
-/// Pushes `(r, i)` for every rank `r` other than `me` whose halo (`h` columns either side of
-/// its slab) holds column `col`, in rank order.
+/// Pushes `(r, i)` for every rank `r` other than `me` whose halo (`halo[r]` columns either
+/// side of its slab) holds column `col`, in rank order.
 fn route_to_halos(
     slabs: &Slabs,
     me: usize,
-    h: usize,
+    halo: &[usize],
     col: usize,
     i: usize,
     out: &mut Vec<(u32, u32)>,
 ) {
-    for r in 0..slabs.ranks() {
+    for (r, &h) in halo.iter().enumerate() {
         let rg = slabs.range(r);
         if r != me && !rg.is_empty() && col + h >= rg.start && col < rg.end + h {
             out.push((r as u32, i as u32));
@@ -44,9 +44,13 @@ pub const REBALANCE_IMBALANCE: f64 = 0.1;
 pub(super) struct Partition {
     pub(super) comm: Box<dyn Communicator>,
     slabs: Slabs,
-    /// Columns of copies on either side of a slab: the columns a search from a slab's
-    /// particles (and from their mDBC ghost nodes) reaches.
-    halo_cols: usize,
+    /// The columns either side of its own that a search visits.
+    search_cols: usize,
+    /// Per rank: the columns of copies on either side of its slab, those a search from the
+    /// slab's particles and from their mDBC ghost nodes reaches (set at each re-sort from the
+    /// rank's own particles: only slabs with a wall across x, such as the paddle's, need more
+    /// than the search and one column).
+    halo: Vec<usize>,
     /// Per local particle (in the particles' order): owned here, or a copy.
     pub(super) owned: Vec<bool>,
     /// Owned particles whose copies other ranks hold, grouped by rank, in the local order.
@@ -73,13 +77,14 @@ pub(super) struct Partition {
 
 impl Partition {
     /// The decomposition of the whole particle set `p` (every rank holds all of it): slabs
-    /// balanced by particle count over the columns of `column`, halos of `halo_cols`.
+    /// balanced by particle count over the columns of `column`; a search visits
+    /// `search_cols` columns either side of a particle's own.
     pub(super) fn new<T: Real, const D: usize>(
         comm: Box<dyn Communicator>,
         p: &Particles<T, D>,
         columns: usize,
         column: &dyn Fn(&Vector<T, D>) -> usize,
-        halo_cols: usize,
+        search_cols: usize,
     ) -> Partition {
         let mut counts = vec![0u64; columns];
         for x in &p.pos {
@@ -88,10 +93,12 @@ impl Partition {
         let slabs = Slabs::balanced(&counts, comm.size());
         let me = comm.rank();
         let owned = p.pos.iter().map(|x| slabs.owner(column(x)) == me).collect();
+        let halo = vec![search_cols; comm.size()];
         Partition {
             comm,
             slabs,
-            halo_cols,
+            search_cols,
+            halo,
             owned,
             send_idx: Vec::new(),
             send_counts: Vec::new(),
@@ -114,6 +121,29 @@ impl Partition {
     /// This rank's columns, of how many.
     pub(super) fn slab(&self) -> (std::ops::Range<usize>, usize) {
         (self.slabs.range(self.comm.rank()), self.slabs.columns())
+    }
+
+    /// The columns of copies on either side of this rank's slab.
+    pub(super) fn halo_columns(&self) -> usize {
+        self.halo[self.comm.rank()]
+    }
+
+    /// The halo this rank's own particles need: the search's columns, plus, for each
+    /// boundary particle with an mDBC ghost node (a non-zero `normal`, from the particle to
+    /// its node), the columns between the particle and its node and one more (a moving body
+    /// carries its nodes across a column between two re-sorts).
+    fn own_halo<T: Real, const D: usize>(
+        &self,
+        p: &Particles<T, D>,
+        column: &dyn Fn(&Vector<T, D>) -> usize,
+    ) -> usize {
+        let ghost = (0..p.len())
+            .filter(|&i| self.owned[i] && p.kind[i].is_boundary())
+            .filter(|&i| p.normal[i] != Vector::<T, D>::zeros())
+            .map(|i| column(&p.pos[i]).abs_diff(column(&(p.pos[i] + p.normal[i]))) + 1)
+            .max()
+            .unwrap_or(0);
+        self.search_cols + ghost
     }
 
     /// Reorders the ownership flags like the particles (new index `k` holds old `order[k]`),
@@ -200,11 +230,14 @@ impl Partition {
         self.owned.resize(p.len(), true);
         append_particles(p, istate, &self.rbuf);
         self.owned.resize(p.len(), true);
-        // Halos.
+        // Halos: each rank's width from its own particles, known to every rank.
+        let own = self.own_halo(p, column) as f64;
+        self.comm.all_gather(&[own], &mut self.scratch);
+        self.halo.clear();
+        self.halo.extend(self.scratch.iter().map(|&h| h as usize));
         self.routes.clear();
         for (i, x) in p.pos.iter().enumerate() {
-            let (h, col) = (self.halo_cols, column(x));
-            route_to_halos(&self.slabs, me, h, col, i, &mut self.routes);
+            route_to_halos(&self.slabs, me, &self.halo, column(x), i, &mut self.routes);
         }
         self.send_routes(p, istate);
         append_particles(p, istate, &self.rbuf);
@@ -243,11 +276,11 @@ impl Partition {
         p: &Particles<T, D>,
         column: &dyn Fn(&Vector<T, D>) -> usize,
     ) {
-        let (n, me, h) = (self.comm.size(), self.comm.rank(), self.halo_cols);
+        let (n, me) = (self.comm.size(), self.comm.rank());
         self.routes.clear();
         for (i, x) in p.pos.iter().enumerate() {
             if self.owned[i] {
-                route_to_halos(&self.slabs, me, h, column(x), i, &mut self.routes);
+                route_to_halos(&self.slabs, me, &self.halo, column(x), i, &mut self.routes);
             }
         }
         self.routes.sort_by_key(|&(r, _)| r);

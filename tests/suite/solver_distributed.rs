@@ -444,3 +444,25 @@ fn ranks_with_empty_slabs_keep_the_single_process_run() {
         "32 ranks: particles differ from one process's"
     );
 }
+
+#[test]
+fn only_the_slabs_with_walls_across_x_carry_the_wide_mdbc_halo() {
+    // The default tank on 3 ranks: the paddle's slab (rank 0) and the far wall's (rank 2)
+    // need the columns out to their walls' mDBC ghost nodes; the middle slab, whose only wall
+    // is the bed (ghost nodes straight above), needs the search's column and one more.
+    // Measured: halos [4, 2, 3] columns and copies [304, 304, 228]; with the paddle's 4
+    // columns on every rank (as before) the middle rank held 627 copies.
+    let slabs = on_ranks(3, |comm| {
+        let (_, mut s) = default_tank();
+        s.distribute(Box::new(comm)).unwrap();
+        s.slab().unwrap()
+    });
+    let search = 1; // 2D: cells one search radius wide
+    let halos: Vec<usize> = slabs.iter().map(|s| s.halo_columns).collect();
+    println!(
+        "halos {halos:?}, copies {:?}",
+        slabs.iter().map(|s| s.copies).collect::<Vec<_>>()
+    );
+    assert_eq!(halos[1], search + 1, "{slabs:?}");
+    assert!(halos[0] > halos[1], "{slabs:?}");
+}
