@@ -86,8 +86,13 @@ pub fn run_case(
             .map_err(|e| CliError::case(format!("{}: {e}", p.display())))?,
     };
     let (c, base, _) = parse_case(&text, case)?;
-    let (plan, est) = check(&c, &base, cli)?;
+    let (mut plan, est) = check(&c, &base, cli)?;
     report(cli, &plan.name, &plan, &est);
+    if crate::ranks::rank() > 0 {
+        // The other ranks' outputs go to a private folder removed at the end: no plots to
+        // draw there (drawing takes no part in the run's collective steps).
+        plan.plots = false;
+    }
     if checkpoint_interval.is_some() && crate::ranks::size() > 1 {
         return Err(CliError::Usage(
             "--checkpoint-interval: a run split over MPI ranks cannot be checkpointed yet".into(),
