@@ -25,7 +25,9 @@ use sphwave::tank::{Absorber, AwasSettings, Drive, RelaxationGeneration, WaveTan
 use crate::common::default_tank_c2::default_tank_c2;
 use sphwave::wave::MotionSeries;
 
-fn tank() -> WaveTank<2> {
+/// The default tank's wave (H 0.04 m, T 0.8 s) in 0.3 m at dp 0.02, coefsound 10, a damping
+/// zone from 2 to 3 wavelengths (replaced by the zones under test).
+pub(crate) fn tank() -> WaveTank<2> {
     WaveTank::<2>::regular(0.04, 0.8)
         .unwrap()
         .depth(0.3)
