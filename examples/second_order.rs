@@ -3,32 +3,40 @@
 //! signals.
 //!
 //! The tank: depth 0.3 m, dp 0.02 m, coefh 1.3, coefsound 10, Wendland C2, artificial
-//! viscosity 0.01, Fourtakas 0.1, Symplectic, mDBC, a piston, a damping zone from 2.5 to 3.5
-//! peak wavelengths (beta 10). The wave: a focused JONSWAP group (fp 1 Hz, gamma 3.3, band
-//! 0.7-1.4 Hz, linear crest 0.03 m at 2 m from the paddle at t = 8 s, FFT bins of a 16 s
-//! record), or with `--sea` a JONSWAP sea (Hs 0.04 m, seed 1, ramped over 2 periods) on the
-//! FFT bins of the `--window` seconds (default 32) analysed from t = 8 s. `--awas` adds
-//! active absorption at the paddle.
+//! viscosity 0.01, Fourtakas 0.1 with its hydrostatic difference about each particle's own
+//! state (`--reference surface` for the paper's; the local one keeps the still-water level
+//! three times steadier), Symplectic, mDBC, a piston, a damping zone one peak wavelength long
+//! (beta 10) starting 4 peak wavelengths out for the group and 2.5 for the sea
+//! (`--damping-start`; see [`damping_start`]). The wave: a focused JONSWAP group (fp 0.7 Hz,
+//! `kh` 0.85, gamma 3.3, band 0.7-1.4 fp, linear crest 0.03 m at 2 m from the paddle at
+//! t = 8 s, FFT bins of a 16 s record, no ramp), or with `--sea` a JONSWAP sea (Hs 0.04 m,
+//! seed 1, ramped over 2 periods) on the FFT bins of the `--window` seconds (default 32)
+//! analysed from t = 8 s. `--fp` sets the peak frequency (at 1 Hz, `kh` 1.27, the set-down
+//! is 7 times weaker in energy and sits at 1.3 % of dp). `--awas` adds active absorption at
+//! the paddle; `--bins` prints the comparison bin by bin on stderr.
 //!
 //! At the gauge (the focus point) the record's own linear components in the band give the
 //! second-order theory (Sharma & Dean 1981 bound waves, [`sphwave::wave::bound`]); the ratios
 //! are the measured over the theoretical energies of the sum-frequency region (band top to
-//! twice it) and of the difference-frequency region (below the band)
-//! ([`sphwave::calibration::second_order_comparison`]). With first-order generation the
+//! twice it) and of the difference-frequency region (below the band), with a drift of the
+//! mean level fitted jointly ([`sphwave::calibration::second_order_comparison_detrended`]);
+//! the in-phase ratios are the least-squares amplitudes of the theory in the measured
+//! spectrum. With first-order generation the
 //! spurious free waves add to the bound ones; second-order generation (Schäffer 1996,
 //! [`sphwave::wave::wavemaker2`]) removes them.
 //!
-//! `cargo run --release --example second_order -- [--json] [--sea] [--dp 0.02]
-//!  [--order first|second|both] [--window 32] [--awas]`
+//! `cargo run --release --example second_order -- [--json] [--sea] [--dp 0.02] [--fp 0.7]
+//!  [--order first|second|both] [--window 32] [--awas] [--reference local|surface]
+//!  [--damping-start 4] [--bins]`
 //!
 //! With `--json` it prints one JSON document:
 //! `{"super_ratio": .., "sub_ratio": .., "first_order": {"super_ratio": .., "sub_ratio": ..},
 //! ...}` (the top-level ratios are those of second-order generation).
 
-use sphwave::calibration::second_order_comparison;
+use sphwave::calibration::{Region, second_order_comparison_detrended};
 use sphwave::integrator::Symplectic;
 use sphwave::kernel::WendlandC2;
-use sphwave::physics::{Artificial, Fourtakas};
+use sphwave::physics::{Artificial, Fourtakas, HydrostaticReference};
 use sphwave::solver::Solver;
 use sphwave::tank::{Absorber, AwasSettings, Drive, WaveTank};
 use sphwave::wave::synthesis::{Band, LinearSea, focused_group, random_sea};
@@ -37,7 +45,7 @@ use sphwave::wave::{G, JonswapNormalisation, PaddleConfig, PaddleKind, Spacing, 
 /// Still water depth (m).
 pub const DEPTH: f64 = 0.3;
 /// Peak frequency (Hz).
-pub const FP: f64 = 1.0;
+pub const FP: f64 = 0.7;
 /// The gauge and the focus point (m from the paddle).
 pub const GAUGE_X: f64 = 2.0;
 /// Start of the sea's analysis window (s): the ramp and the first waves have passed the
@@ -55,6 +63,25 @@ pub struct Settings {
     pub window: f64,
     /// Active absorption at the paddle (design gain).
     pub awas: bool,
+    /// Peak frequency (Hz); the band is 0.7 to 1.4 times it.
+    pub fp: f64,
+    /// Where the density diffusion takes its hydrostatic difference.
+    pub reference: HydrostaticReference,
+    /// Print the comparison bin by bin on stderr.
+    pub bins: bool,
+    /// Start of the damping zone (peak wavelengths from the paddle; it is one wavelength
+    /// long). `None`: [`damping_start`] of the wave.
+    pub damping_start: Option<f64>,
+}
+
+/// The default start of the damping zone (peak wavelengths). Where the zone breaks a group
+/// up, it releases the group's bound long wave as a free one, which runs back to the gauge
+/// at `sqrt(g d)`. For the focused group the zone starts 4 wavelengths out, so that the long
+/// wave released by the group's centre returns after the 16 s record (at fp 0.7 Hz: the
+/// centre reaches 8.8 m at 13.4 s and its free wave the gauge at 17.4 s). A stationary sea
+/// has such waves in any window; its zone starts at 2.5 wavelengths.
+pub fn damping_start(sea: bool) -> f64 {
+    if sea { 2.5 } else { 4.0 }
 }
 
 impl Default for Settings {
@@ -64,6 +91,10 @@ impl Default for Settings {
             sea: false,
             window: 32.0,
             awas: false,
+            fp: FP,
+            reference: HydrostaticReference::Local,
+            bins: false,
+            damping_start: None,
         }
     }
 }
@@ -93,25 +124,25 @@ pub struct Outcome {
 }
 
 /// The band of the linear components.
-pub fn band() -> Result<Band, sphwave::ConfigError> {
-    Band::new(0.7, 1.4)
+pub fn band(fp: f64) -> Result<Band, sphwave::ConfigError> {
+    Band::new(0.7 * fp, 1.4 * fp)
 }
 
 /// The linear target sea (phases at the gauge), the record length and the analysis window (s).
 pub fn target(s: &Settings) -> Result<(LinearSea, f64, f64), Box<dyn std::error::Error>> {
     if s.sea {
-        let spectrum = Spectrum::jonswap(0.04, FP, 3.3, JonswapNormalisation::Goda)?;
+        let spectrum = Spectrum::jonswap(0.04, s.fp, 3.3, JonswapNormalisation::Goda)?;
         // On the FFT bins of the analysis window, so that no linear component leaks out of
         // the band.
         let bins = Spacing::FftBins { duration: s.window };
-        let sea = random_sea(&spectrum, band()?, 0, bins, 1, GAUGE_X, DEPTH, G)?;
+        let sea = random_sea(&spectrum, band(s.fp)?, 0, bins, 1, GAUGE_X, DEPTH, G)?;
         Ok((sea, SEA_START + s.window, s.window))
     } else {
-        let spectrum = Spectrum::jonswap(0.05, FP, 3.3, JonswapNormalisation::Goda)?;
+        let spectrum = Spectrum::jonswap(0.05, s.fp, 3.3, JonswapNormalisation::Goda)?;
         let record = 16.0;
         let sea = focused_group(
             &spectrum,
-            band()?,
+            band(s.fp)?,
             0,
             Spacing::FftBins { duration: record },
             0.03,
@@ -127,20 +158,21 @@ pub fn target(s: &Settings) -> Result<(LinearSea, f64, f64), Box<dyn std::error:
 /// Runs the tank with first- (`second = false`) or second-order generation.
 pub fn run(s: &Settings, second: bool) -> Result<Outcome, Box<dyn std::error::Error>> {
     let (sea, end, window) = target(s)?;
+    let zone = s.damping_start.unwrap_or_else(|| damping_start(s.sea));
     let comps = sea.components_at(GAUGE_X);
     let drive = if second {
         Drive::SecondOrderComponents(comps)
     } else {
         Drive::Components(comps)
     };
-    let tank = WaveTank::<2>::regular(0.03, 1.0 / FP)?
+    let tank = WaveTank::<2>::regular(0.03, 1.0 / s.fp)?
         .depth(DEPTH)?
         .dp(s.dp)?
         .coefh(1.3)?
         .coefsound(10.0)?
         .absorber(Absorber::Damping {
-            start: 2.5,
-            end: 3.5,
+            start: zone,
+            end: zone + 1.0,
             beta: 10.0,
         })?
         .target_x(GAUGE_X)?
@@ -156,7 +188,7 @@ pub fn run(s: &Settings, second: bool) -> Result<Outcome, Box<dyn std::error::Er
     let mut solver: Solver<2, WendlandC2, Artificial, Symplectic, Fourtakas> = scene
         .solver_builder()?
         .viscosity(Artificial::new(0.01, 1.0)?)
-        .diffusion(Fourtakas::new(0.1)?)
+        .diffusion(Fourtakas::new(0.1)?.with_reference(s.reference))
         .build()?;
     let dt = 0.02;
     let mut rec = scene.gauge_recorder(dt)?;
@@ -165,9 +197,20 @@ pub fn run(s: &Settings, second: bool) -> Result<Outcome, Box<dyn std::error::Er
     let m = (window / dt).round() as usize;
     let last = col.len().min((end / dt).round() as usize);
     let start = last.saturating_sub(m);
-    let (record, drift) = detrended(&col[start..last], dt);
+    let record = &col[start..last];
     let paddle = PaddleConfig::new(PaddleKind::Piston, DEPTH, 0.0, GAUGE_X)?;
-    let c = second_order_comparison(&record, dt, start as f64 * dt, band()?, &paddle)?;
+    // The mean level drifts (the fluid settles): a line is fitted jointly with the waves.
+    let (c, drift) =
+        second_order_comparison_detrended(record, dt, start as f64 * dt, band(s.fp)?, &paddle)?;
+    if s.bins {
+        eprintln!("frequency [Hz], region, measured [m], theory [m], measured phase, theory phase");
+        for b in c.bins.iter().filter(|b| b.region != Region::Other) {
+            eprintln!(
+                "{:.4} {:?} {:.3e} {:.3e} {:.3} {:.3}",
+                b.frequency, b.region, b.measured, b.theory, b.measured_phase, b.theory_phase
+            );
+        }
+    }
     let st = solver.stats();
     Ok(Outcome {
         drift,
@@ -180,29 +223,6 @@ pub fn run(s: &Settings, second: bool) -> Result<Outcome, Box<dyn std::error::Er
         steps: st.steps,
         wall_s: st.wall_s,
     })
-}
-
-/// The record less its least-squares linear trend, and the trend's slope (m/s). The mean
-/// water level of the SPH tank drifts (1.5e-4 to 1.9e-4 m/s measured in this tank at dp 0.02
-/// with the focused group, 2.4-3 mm in 16 s): left in, the ramp's spectrum would fill the
-/// difference-frequency bins.
-pub fn detrended(eta: &[f64], dt: f64) -> (Vec<f64>, f64) {
-    let n = eta.len() as f64;
-    let tm = 0.5 * (n - 1.0) * dt;
-    let em = eta.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (i, &e) in eta.iter().enumerate() {
-        let t = i as f64 * dt - tm;
-        sxy += t * (e - em);
-        sxx += t * t;
-    }
-    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
-    let out = eta
-        .iter()
-        .enumerate()
-        .map(|(i, &e)| e - em - slope * (i as f64 * dt - tm))
-        .collect();
-    (out, slope)
 }
 
 fn arg(args: &[String], name: &str) -> Option<String> {
@@ -227,6 +247,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             None => d.window,
         },
         awas: args.iter().any(|a| a == "--awas"),
+        fp: match arg(&args, "--fp") {
+            Some(v) => v.parse()?,
+            None => d.fp,
+        },
+        reference: match arg(&args, "--reference").as_deref() {
+            None => d.reference,
+            Some("surface") => HydrostaticReference::Surface,
+            Some("local") => HydrostaticReference::Local,
+            Some(o) => return Err(format!("--reference {o}: surface or local").into()),
+        },
+        bins: args.iter().any(|a| a == "--bins"),
+        damping_start: arg(&args, "--damping-start")
+            .map(|v| v.parse())
+            .transpose()?,
     };
     let order = arg(&args, "--order").unwrap_or_else(|| "both".into());
     let (first, second) = match order.as_str() {

@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 use rustfft::num_complex::Complex;
 
 use crate::ConfigError;
-use crate::spectral::{Window, analyse};
+use crate::spectral::{Analysis, Window, analyse};
 use crate::wave::PaddleConfig;
 use crate::wave::bound::{BoundTerms, bound_components};
 use crate::wave::synthesis::{Band, LinearSea};
@@ -138,6 +138,129 @@ impl SecondOrderComparison {
         }
         s
     }
+}
+
+/// [`second_order_comparison`] of `eta` with a straight line (a drift of the mean level)
+/// fitted and removed jointly with the waves; also returns the line's slope (m/s).
+///
+/// Removing a record's own least-squares line first would also remove the part of its waves
+/// that correlates with a line: most of all the lowest difference-frequency bins (a component
+/// of one period per window correlates strongly with a ramp), which the comparison would then
+/// count as missing. Here the record is modelled, in the least-squares sense over the
+/// window, as its linear components (free, one per bin of the band), the theory's
+/// sub-harmonic and super-harmonic waves scaled by one factor each, and a line. The
+/// slope is solved for together with the two factors over every bin outside the linear band
+/// (the linear components take their bins whole), and the bound waves are recomputed from the
+/// linear components of the record less the line until the slope settles. The comparison is
+/// then [`second_order_comparison`] of the record less that line, so its in-phase ratios are
+/// the joint least-squares factors (Frisch & Waugh 1933, Econometrica 1, 387; Lovell 1963,
+/// J. Am. Stat. Assoc. 58, 993) and a linear drift of any size leaves them unchanged.
+///
+/// # Errors
+/// As [`second_order_comparison`].
+///
+/// ```
+/// use sphwave::calibration::second_order_comparison_detrended;
+/// use sphwave::wave::bound::{second_order_record, BoundTerms};
+/// use sphwave::wave::synthesis::{uniform_times, Band, LinearSea};
+/// use sphwave::wave::{Component, PaddleConfig, PaddleKind};
+/// let paddle = PaddleConfig::new(PaddleKind::Piston, 0.5, 0.0, 2.0).unwrap();
+/// // Two components 0.05 Hz apart: their difference wave has one period in the 20 s record.
+/// let comps = vec![Component::new(0.70, 0.02, 0.3).unwrap(), Component::new(0.75, 0.03, -1.0).unwrap()];
+/// let sea = LinearSea::new(comps, 2.0, 0.5, paddle.g()).unwrap();
+/// let times = uniform_times(400, 0.05, 0.0);
+/// // The second-order record on a mean level rising by 1 mm/s.
+/// let eta: Vec<f64> = second_order_record(&sea, BoundTerms::Both, 2.0, &times)
+///     .iter().zip(&times).map(|(e, t)| e + 1e-3 * t).collect();
+/// let band = Band::new(0.6, 0.9).unwrap();
+/// let (c, slope) = second_order_comparison_detrended(&eta, 0.05, 0.0, band, &paddle).unwrap();
+/// assert!((slope - 1e-3).abs() < 1e-9);
+/// assert!((c.sub.in_phase_ratio() - 1.0).abs() < 1e-6);
+/// assert!((c.super_harmonic.in_phase_ratio() - 1.0).abs() < 1e-6);
+/// ```
+pub fn second_order_comparison_detrended(
+    eta: &[f64],
+    dt: f64,
+    t0: f64,
+    band: Band,
+    paddle: &PaddleConfig,
+) -> Result<(SecondOrderComparison, f64), ConfigError> {
+    let raw = analyse(eta, dt, t0, Window::Rectangular)?;
+    let tm = 0.5 * (eta.len() as f64 - 1.0) * dt;
+    let ramp: Vec<f64> = (0..eta.len()).map(|j| j as f64 * dt - tm).collect();
+    let r = analyse(&ramp, dt, t0, Window::Rectangular)?;
+    let phasor = |a: &Analysis, n: usize| Complex::from_polar(a.amplitudes()[n], a.phases()[n]);
+    let less_line =
+        |slope: f64| -> Vec<f64> { eta.iter().zip(&ramp).map(|(e, t)| e - slope * t).collect() };
+    let mut slope = 0.0;
+    for _ in 0..MAX_TREND_ITERATIONS {
+        let c = second_order_comparison(&less_line(slope), dt, t0, band, paddle)?;
+        // Normal equations of the fit over the bins outside the band, unknowns
+        // (beta_sub, beta_super, slope).
+        let mut gram = [[0.0; 3]; 3];
+        let mut rhs = [0.0; 3];
+        for (n, bin) in c.bins.iter().enumerate().map(|(k, b)| (k + 1, b)) {
+            let b = Complex::from_polar(bin.theory, bin.theory_phase);
+            let zero = Complex::new(0.0, 0.0);
+            let u = match bin.region {
+                Region::Linear => continue,
+                Region::Sub => [b, zero, phasor(&r, n)],
+                Region::Super => [zero, b, phasor(&r, n)],
+                Region::Other => [zero, zero, phasor(&r, n)],
+            };
+            let m = phasor(&raw, n);
+            for i in 0..3 {
+                rhs[i] += (m * u[i].conj()).re;
+                for j in 0..3 {
+                    gram[i][j] += (u[i] * u[j].conj()).re;
+                }
+            }
+        }
+        let next = solve3(gram, rhs).map_or(slope, |x| x[2]);
+        let settled = (next - slope).abs() <= 1e-12 * next.abs().max(f64::MIN_POSITIVE);
+        slope = next;
+        if settled {
+            break;
+        }
+    }
+    let c = second_order_comparison(&less_line(slope), dt, t0, band, paddle)?;
+    Ok((c, slope))
+}
+
+/// Iterations of the slope in [`second_order_comparison_detrended`] (each a comparison; the
+/// bound waves depend on the slope only through the line's leak into the linear bins, so
+/// the slope settles to round-off in a few).
+const MAX_TREND_ITERATIONS: usize = 8;
+
+/// The solution of the symmetric positive semi-definite 3 x 3 system `a x = b` (Cramer's
+/// rule). An unknown whose row is empty (a region without theory) gets 0; `None` when the
+/// rest is singular to round-off (relative to the product of the diagonal, which bounds the
+/// determinant of such a matrix).
+fn solve3(mut a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    for (i, row) in a.iter_mut().enumerate() {
+        if row[i] == 0.0 {
+            row[i] = 1.0;
+        }
+    }
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let diagonal = a[0][0] * a[1][1] * a[2][2];
+    if !d.is_finite() || d <= 1e-12 * diagonal {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for (i, row) in m.iter_mut().enumerate() {
+            row[k] = b[i];
+        }
+        *xk = det(m) / d;
+    }
+    Some(x)
 }
 
 /// Compares the spectrum of `eta` (samples at `t0 + m dt`, rectangular window) with

@@ -40,6 +40,7 @@ pub use error::CalibrationError;
 pub use flume::Flume;
 pub use harmonics::{
     Region, RegionEnergy, SecondOrderComparison, SpectrumBin, second_order_comparison,
+    second_order_comparison_detrended,
 };
 pub use history::{ComponentState, History, Iteration};
 pub use irregular::{

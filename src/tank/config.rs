@@ -379,7 +379,8 @@ impl<const D: usize> WaveTank<D> {
         Ok(self)
     }
 
-    /// The abscissa (m) where [`Drive::Components`] targets are given (default 0, the paddle).
+    /// The abscissa (m) where the targets of [`Drive::Components`] and
+    /// [`Drive::SecondOrderComponents`] are given (default 0, the paddle).
     ///
     /// # Errors
     /// [`ConfigError`] naming `wave.target_x` (finite, >= 0).

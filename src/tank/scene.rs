@@ -127,8 +127,9 @@ impl<const D: usize> WaveTank<D> {
         let lambda = wave.wavelength();
         let h = self.smoothing_length();
         let eos = Tait::from_coefsound(self.coefsound, self.g, depth, self.rho0, self.gamma)?;
+        // Components are given with their phases at the target point, at either order.
         let target_x = match self.drive {
-            Drive::Components(_) => self.target_x,
+            Drive::Components(_) | Drive::SecondOrderComponents(_) => self.target_x,
             _ => 0.0,
         };
         let paddle = PaddleConfig::new(self.kind, depth, 0.0, target_x)?
@@ -418,7 +419,23 @@ impl<const D: usize> WaveTank<D> {
         ))
     }
 
+    /// The paddle's displacement against time. A generated signal is referred to its value
+    /// at `t = 0`, so that the paddle starts where it was built: without a ramp a signal need
+    /// not start at zero (a sea or a focused group synthesised over its record, or a regular
+    /// wave of nonzero phase), and the paddle would otherwise jump by that much in the first
+    /// step. A ramped signal starts at zero and is unchanged.
     fn signal(&self, paddle: &PaddleConfig) -> Result<MotionSeries, ConfigError> {
+        let signal = self.generated_signal(paddle)?;
+        match (&self.drive, signal.position().first()) {
+            (Drive::Series(_), _) | (_, None | Some(0.0)) => Ok(signal),
+            (_, Some(&x0)) => MotionSeries::new(
+                signal.time().to_vec(),
+                signal.position().iter().map(|x| x - x0).collect(),
+            ),
+        }
+    }
+
+    fn generated_signal(&self, paddle: &PaddleConfig) -> Result<MotionSeries, ConfigError> {
         let (dt, n) = self.signal_samples()?;
         let times = || (0..=n).map(|i| i as f64 * dt).collect::<Vec<f64>>();
         match &self.drive {
