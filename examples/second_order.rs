@@ -12,7 +12,7 @@
 //! t = 8 s, FFT bins of a 16 s record, no ramp), or with `--sea` a JONSWAP sea (Hs 0.04 m,
 //! seed 1, ramped over 2 periods) on the FFT bins of the `--window` seconds (default 32)
 //! analysed from t = 8 s. `--fp` sets the peak frequency (at 1 Hz, `kh` 1.27, the set-down
-//! is 7 times weaker in energy and sits at 1.3 % of dp). `--awas` adds active absorption at
+//! is 7 times weaker in energy, its rms 1.8 % of dp). `--awas` adds active absorption at
 //! the paddle; `--bins` prints the comparison bin by bin on stderr.
 //!
 //! At the gauge (the focus point) the record's own linear components in the band give the

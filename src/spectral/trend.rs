@@ -3,10 +3,10 @@
 //! A slow drift of the measured mean level (the weakly-compressible fluid settling, or the
 //! density diffusion's hydrostatic reference moving mass about) puts a ramp under a gauge
 //! record. Its spectrum falls as `1/f` and fills the lowest bins, where the difference-frequency
-//! (sub-harmonic) waves of an irregular sea are measured. Removing the fitted line is a linear
-//! projection; a comparison with theory must pass the theory through the same projection
-//! ([`crate::calibration::second_order_comparison_detrended`]), or it takes from the theory's
-//! lowest bins what the fit removed from the record's.
+//! (sub-harmonic) waves of an irregular sea are measured. Removing the record's own fitted
+//! line also removes the part of those waves that correlates with a line, most of all in the
+//! lowest bin; to compare with theory, fit the line jointly with the waves instead
+//! ([`crate::calibration::second_order_comparison_detrended`]).
 
 /// The least-squares line `mean + slope (t - t_mid)` of `record` (samples every `dt`,
 /// `t_mid` the record's mid-time): `(mean, slope)`, slope per second. An empty or
