@@ -14,9 +14,20 @@ use crate::real::Real;
 pub trait DensityDiffusion: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Name used in reports.
     const NAME: &'static str;
+    /// Whether the term has a second form, one that reads neighbour `b`'s state beyond its
+    /// density ([`HydrostaticReference::Pair`]); the pair loop is then compiled for both forms.
+    const HAS_PAIRED_FORM: bool = false;
+    /// Whether this instance takes the second form (`drho::<_, true>`); asked only where
+    /// [`DensityDiffusion::HAS_PAIRED_FORM`] holds.
+    fn paired(&self) -> bool {
+        false
+    }
     /// Contribution of fluid neighbour `b` to `D_a` (kg/m^3/s); `z_ab = z_a - z_b` (m) along the
-    /// vertical (last) axis.
-    fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T;
+    /// vertical (last) axis. `PAIRED` is [`DensityDiffusion::paired`], resolved by the caller
+    /// outside its loop over the neighbours: the body of each form then has no branch, and the
+    /// pair loop's lanes vectorise (a per-pair choice between the forms keeps them scalar,
+    /// about three times slower). A term with one form ignores it.
+    fn drho<T: Real, const PAIRED: bool>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T;
     /// Checks that the term is valid for a scene with these constants and kernel support (m).
     fn validate(&self, _env: &PairEnv<f64>, _support: f64) -> Result<(), ConfigError> {
         Ok(())
@@ -30,7 +41,7 @@ pub struct NoDiffusion;
 impl DensityDiffusion for NoDiffusion {
     const NAME: &'static str = "none";
     #[inline(always)]
-    fn drho<T: Real>(&self, _p: &Pair<T>, _z: T, _env: &PairEnv<T>) -> T {
+    fn drho<T: Real, const PAIRED: bool>(&self, _p: &Pair<T>, _z: T, _env: &PairEnv<T>) -> T {
         T::zero()
     }
 }
@@ -142,7 +153,7 @@ impl Fourtakas {
 impl DensityDiffusion for MolteniColagrossi {
     const NAME: &'static str = "Molteni-Colagrossi";
     #[inline(always)]
-    fn drho<T: Real>(&self, p: &Pair<T>, _z: T, env: &PairEnv<T>) -> T {
+    fn drho<T: Real, const PAIRED: bool>(&self, p: &Pair<T>, _z: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
         T::lit(2.0 * self.delta)
             * env.h
@@ -204,21 +215,27 @@ impl DensityDiffusion for Fourtakas {
         }
         Ok(())
     }
+    const HAS_PAIRED_FORM: bool = true;
+    fn paired(&self) -> bool {
+        self.reference == HydrostaticReference::Pair
+    }
     #[inline(always)]
-    fn drho<T: Real>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T {
+    fn drho<T: Real, const PAIRED: bool>(&self, p: &Pair<T>, z_ab: T, env: &PairEnv<T>) -> T {
         let rdw = p.r2 * p.fac;
-        // The Tait law inverted about a state (rho, `d eps / d z_ab` there); the choice is
-        // invariant over a's neighbours and hoisted out of the pair loop.
         let series =
             |coef: T, z: T| pow_inv_gamma_minus_one(coef * z, env.inv_gamma, &env.hydro_series);
-        // The local difference about the state (rho, P) over a height z.
-        let about = |rho: T, p: T, z: T| rho * series(env.g * rho / (p + env.b), z);
-        let rho_h = match self.reference {
-            HydrostaticReference::Surface => env.rho0 * series(env.hydro_coef, z_ab),
-            HydrostaticReference::Local => about(p.rho_a, p.p_a, z_ab),
-            HydrostaticReference::Pair => {
-                T::lit(0.5) * (about(p.rho_a, p.p_a, z_ab) - about(p.rho_b, p.p_b, -z_ab))
-            }
+        let rho_h = if PAIRED {
+            // The local difference about the state (rho, P) over a height z.
+            let about = |rho: T, p: T, z: T| rho * series(env.g * rho / (p + env.b), z);
+            T::lit(0.5) * (about(p.rho_a, p.p_a, z_ab) - about(p.rho_b, p.p_b, -z_ab))
+        } else {
+            // The Tait law inverted about a state (rho, `d eps / d z_ab` there): a choice of
+            // two values, invariant over a's neighbours, that the lanes take without a branch.
+            let (rho_ref, coef) = match self.reference {
+                HydrostaticReference::Surface => (env.rho0, env.hydro_coef),
+                _ => (p.rho_a, env.g * p.rho_a / (p.p_a + env.b)),
+            };
+            rho_ref * series(coef, z_ab)
         };
         -T::lit(2.0 * self.delta)
             * env.h
@@ -263,7 +280,11 @@ mod tests {
         let f = Fourtakas::new(0.5).unwrap().with_reference(reference);
         // Depths grow downwards, z_ab = z_a - z_b = depth_b - depth_a; with fac = 1 and
         // r2 = 1 the term is minus the residual.
-        -f.drho(&pair, zb - za, &env)
+        -if f.paired() {
+            f.drho::<f64, true>(&pair, zb - za, &env)
+        } else {
+            f.drho::<f64, false>(&pair, zb - za, &env)
+        }
     }
 
     #[test]

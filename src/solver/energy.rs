@@ -204,8 +204,12 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
                     if mask > T::zero() {
                         out.pressure_fluid += w_p;
                         out.viscous_fluid += w_v;
-                        out.diffusion +=
-                            (m_a * q * diff.drho(&pair, r[D - 1], env)).to_f64_lossless();
+                        let dd = if diff.paired() {
+                            diff.drho::<T, true>(&pair, r[D - 1], env)
+                        } else {
+                            diff.drho::<T, false>(&pair, r[D - 1], env)
+                        };
+                        out.diffusion += (m_a * q * dd).to_f64_lossless();
                     } else {
                         out.pressure_boundary += w_p;
                         out.viscous_boundary += w_v;

@@ -406,19 +406,31 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
         }
         if c.kind[a].is_fluid() {
             let sm = &mut sums;
-            match (c.visc_vel.is_some(), c.corrected) {
-                (false, false) => fluid_pairs::<T, K, V, F, D, false, false>(
-                    c, batch, padded, len, own, inv_rho_a, sm,
-                ),
-                (true, false) => fluid_pairs::<T, K, V, F, D, true, false>(
-                    c, batch, padded, len, own, inv_rho_a, sm,
-                ),
-                (false, true) => fluid_pairs::<T, K, V, F, D, false, true>(
-                    c, batch, padded, len, own, inv_rho_a, sm,
-                ),
-                (true, true) => fluid_pairs::<T, K, V, F, D, true, true>(
-                    c, batch, padded, len, own, inv_rho_a, sm,
-                ),
+            // Each combination of the options a lane would otherwise branch on is its own
+            // compiled loop (`F::HAS_PAIRED_FORM` is a constant: a term with one form compiles
+            // four).
+            macro_rules! dispatch {
+                ($paired:literal) => {
+                    match (c.visc_vel.is_some(), c.corrected) {
+                        (false, false) => fluid_pairs::<T, K, V, F, D, false, false, $paired>(
+                            c, batch, padded, len, own, inv_rho_a, sm,
+                        ),
+                        (true, false) => fluid_pairs::<T, K, V, F, D, true, false, $paired>(
+                            c, batch, padded, len, own, inv_rho_a, sm,
+                        ),
+                        (false, true) => fluid_pairs::<T, K, V, F, D, false, true, $paired>(
+                            c, batch, padded, len, own, inv_rho_a, sm,
+                        ),
+                        (true, true) => fluid_pairs::<T, K, V, F, D, true, true, $paired>(
+                            c, batch, padded, len, own, inv_rho_a, sm,
+                        ),
+                    }
+                };
+            }
+            if F::HAS_PAIRED_FORM && c.diff.paired() {
+                dispatch!(true)
+            } else {
+                dispatch!(false)
             }
         } else {
             boundary_pairs(c, batch, padded, len, own, &mut sums);
@@ -553,7 +565,9 @@ fn geometry<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: usiz
 /// chunk, whose body the compiler vectorises across lanes (lane-local sums). With `SPLIT` the
 /// viscous and time-step terms take the velocity difference from the batch's viscous
 /// velocities (a fluid particle's own velocity, or a wall's extrapolated tangential one),
-/// continuity the one in the records.
+/// continuity the one in the records. With `NC` the pressure term takes the corrected
+/// gradient's sums, with `PAIRED` the diffusion its second form
+/// ([`DensityDiffusion::paired`]).
 #[inline(always)]
 fn fluid_pairs<
     T: Real,
@@ -563,6 +577,7 @@ fn fluid_pairs<
     const D: usize,
     const SPLIT: bool,
     const NC: bool,
+    const PAIRED: bool,
 >(
     c: &Ctx<'_, T, K, V, F, D>,
     batch: &Batch<T>,
@@ -638,7 +653,7 @@ fn fluid_pairs<
                     s_acc[k][l] += c_r * r[k] + y * v_visc[k];
                 }
             }
-            let dd = diff.drho(&pair, r[D - 1], env);
+            let dd = diff.drho::<T, PAIRED>(&pair, r[D - 1], env);
             s_drho[l] += continuity(mfb, vr, rho_a) + mask * dd;
             let t = inside * vr_visc * inv_r2_eta2;
             s_vmax[l] = if t > s_vmax[l] { t } else { s_vmax[l] };
