@@ -170,7 +170,7 @@ pub fn level<T: Real, K: Kernel, const D: usize>(
             (0..D).all(|k| {
                 let c = p[k].to_f64_lossless();
                 let idx = ((c - lo[k]) / dp - 0.5).round() as usize;
-                c >= lo_eval && c <= hi_eval && idx % stride == 0
+                c >= lo_eval && c <= hi_eval && idx.is_multiple_of(stride)
             })
         })
         .map(|(a, _)| a)

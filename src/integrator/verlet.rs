@@ -108,7 +108,7 @@ impl Integrator for Verlet {
         let dt = s.time_step(t_limit);
         let t0 = s.time();
         // The first step has no v^(n-1): it is an Euler step, as is every euler_every-th.
-        let euler = self.count % self.euler_every == 0;
+        let euler = self.count.is_multiple_of(self.euler_every);
         self.count = self.count.wrapping_add(1);
         let tdt = T::lit(dt);
         let (lead, half_sq) = if euler {

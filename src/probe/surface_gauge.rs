@@ -125,10 +125,11 @@ impl<const D: usize> SurfaceGauge<D> {
         for i in 0..=n {
             let z = (self.z_min + i as f64 * self.dz).min(self.z_max);
             let s = Self::kernel_sum(p, kernel, cells, &point(z));
-            if let Some((z0, s0)) = prev {
-                if s0 >= self.threshold && s < self.threshold {
-                    return Some(z0 + (s0 - self.threshold) / (s0 - s) * (z - z0));
-                }
+            if let Some((z0, s0)) = prev
+                && s0 >= self.threshold
+                && s < self.threshold
+            {
+                return Some(z0 + (s0 - self.threshold) / (s0 - s) * (z - z0));
             }
             prev = Some((z, s));
         }

@@ -464,17 +464,17 @@ impl<T: Real, const D: usize> Shared<T, D> {
                 });
             }
         }
-        if let Some(a) = &self.awas {
-            if a.motion() as usize >= self.motions.len() {
-                return Err(ConfigError::Invalid {
-                    field: "awas.motion".into(),
-                    reason: format!(
-                        "absorption on motion {}, but {} are registered",
-                        a.motion(),
-                        self.motions.len()
-                    ),
-                });
-            }
+        if let Some(a) = &self.awas
+            && a.motion() as usize >= self.motions.len()
+        {
+            return Err(ConfigError::Invalid {
+                field: "awas.motion".into(),
+                reason: format!(
+                    "absorption on motion {}, but {} are registered",
+                    a.motion(),
+                    self.motions.len()
+                ),
+            });
         }
         let mdbc = matches!(self.boundary, BoundaryMethod::Mdbc(_));
         if mdbc && !p.normal.iter().any(|n| n.iter().any(|c| *c != T::zero())) {

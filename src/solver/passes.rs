@@ -34,10 +34,10 @@ pub(super) fn first_bad<T: Real, const D: usize>(
         }
         if p.kind[i].is_fluid() {
             for k in 0..D {
-                if let Axis::Bounded { lo, hi } = dom[k] {
-                    if x[k] < lo || x[k] > hi {
-                        return Some((i, BlowUpQuantity::OutsideDomain, x[k].to_f64_lossless()));
-                    }
+                if let Axis::Bounded { lo, hi } = dom[k]
+                    && (x[k] < lo || x[k] > hi)
+                {
+                    return Some((i, BlowUpQuantity::OutsideDomain, x[k].to_f64_lossless()));
                 }
             }
         }

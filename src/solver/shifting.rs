@@ -145,14 +145,14 @@ impl Shifting {
                 "finite and > 0 (1 to 6 in the literature, 2 by default)",
             ));
         }
-        if let Some(t) = threshold {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(ConfigError::out_of_range(
-                    "shifting.threshold",
-                    t,
-                    "finite and >= 0 (and < the dimension)",
-                ));
-            }
+        if let Some(t) = threshold
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(ConfigError::out_of_range(
+                "shifting.threshold",
+                t,
+                "finite and >= 0 (and < the dimension)",
+            ));
         }
         if !(max_shift.is_finite() && max_shift > 0.0) {
             return Err(ConfigError::out_of_range(

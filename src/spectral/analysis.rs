@@ -163,7 +163,7 @@ pub fn analyse(record: &[f64], dt: f64, t0: f64, window: Window) -> Result<Analy
     let mut amplitudes = Vec::with_capacity(half + 1);
     let mut phases = Vec::with_capacity(half + 1);
     for (j, x) in spec.iter().take(half + 1).enumerate() {
-        let edge = j == 0 || (n % 2 == 0 && j == half);
+        let edge = j == 0 || (n.is_multiple_of(2) && j == half);
         let scale = if edge { 1.0 } else { 2.0 };
         amplitudes.push(scale * x.norm() / gain);
         let f = j as f64 * df;

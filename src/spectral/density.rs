@@ -86,7 +86,7 @@ fn segment_density(record: &[f64], dt: f64, window: Window) -> Vec<f64> {
         .take(half + 1)
         .enumerate()
         .map(|(j, x)| {
-            let edge = j == 0 || (n % 2 == 0 && j == half);
+            let edge = j == 0 || (n.is_multiple_of(2) && j == half);
             let c = if edge { 1.0 } else { 2.0 };
             c * dt * x.norm_sqr() / power
         })

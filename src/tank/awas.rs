@@ -117,14 +117,14 @@ impl AwasSettings {
     /// # Errors
     /// [`ConfigError`] naming `tank.awas.start`.
     pub fn with_start(mut self, start: Option<f64>) -> Result<Self, ConfigError> {
-        if let Some(t) = start {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(ConfigError::out_of_range(
-                    "tank.awas.start",
-                    t,
-                    "finite and >= 0",
-                ));
-            }
+        if let Some(t) = start
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(ConfigError::out_of_range(
+                "tank.awas.start",
+                t,
+                "finite and >= 0",
+            ));
         }
         self.start = start;
         Ok(self)

@@ -116,10 +116,11 @@ pub(super) fn generate<T: Real, const D: usize>(
     hi[D - 1] = l.depth;
     for x in lattice::regular::<T, D>([0.0; D], hi, dp)? {
         let c = coords(&x);
-        if let Some(s) = l.below_beach(c[0], c[D - 1]) {
-            if s > -0.5 * dp * (1.0 - 1e-9) && c[0] > l.beach.map_or(0.0, |b| b.0) {
-                continue;
-            }
+        if let Some(s) = l.below_beach(c[0], c[D - 1])
+            && s > -0.5 * dp * (1.0 - 1e-9)
+            && c[0] > l.beach.map_or(0.0, |b| b.0)
+        {
+            continue;
         }
         p.push(
             ParticleKind::Fluid,

@@ -73,12 +73,12 @@ pub fn run_case(
     checkpoint_interval: Option<f64>,
     opts: run::RunOpts,
 ) -> Result<(), CliError> {
-    if let Some(dt) = checkpoint_interval {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(CliError::Usage(format!(
-                "--checkpoint-interval {dt}: must be finite and > 0 (s)"
-            )));
-        }
+    if let Some(dt) = checkpoint_interval
+        && !(dt.is_finite() && dt > 0.0)
+    {
+        return Err(CliError::Usage(format!(
+            "--checkpoint-interval {dt}: must be finite and > 0 (s)"
+        )));
     }
     let text = match case {
         None => case::DEFAULT_CASE.to_string(),

@@ -227,38 +227,40 @@ impl Simulate<'_> {
             } else {
                 last_good.keep(s.particles(), s.time());
             }
-            if let Some(dt_vtk) = plan.vtk_interval {
-                if s.time() >= counters.next_vtk - tol && io_error.is_none() {
-                    let rel = format!("vtk/{}_{:04}.vtk", plan.name, counters.vtk_index);
-                    let title = format!("sphwave {} t = {} s", plan.name, s.time());
-                    // In id order (whatever the sort, and however many ranks ran it): on
-                    // rank 0, every rank's particles.
-                    let snapshot = if split {
-                        s.gather(&last_good.particles)
-                    } else {
-                        s.gather(s.particles())
-                    };
-                    let written = match &snapshot {
-                        Some(p) => out.write(&rel, |w| Ok(write_vtk_legacy(w, p, &title)?)),
-                        None => Ok(()),
-                    };
-                    if let Err(e) = written {
-                        io_error = Some(e);
-                    }
-                    counters.vtk_index += 1;
-                    counters.next_vtk += dt_vtk;
+            if let Some(dt_vtk) = plan.vtk_interval
+                && s.time() >= counters.next_vtk - tol
+                && io_error.is_none()
+            {
+                let rel = format!("vtk/{}_{:04}.vtk", plan.name, counters.vtk_index);
+                let title = format!("sphwave {} t = {} s", plan.name, s.time());
+                // In id order (whatever the sort, and however many ranks ran it): on
+                // rank 0, every rank's particles.
+                let snapshot = if split {
+                    s.gather(&last_good.particles)
+                } else {
+                    s.gather(s.particles())
+                };
+                let written = match &snapshot {
+                    Some(p) => out.write(&rel, |w| Ok(write_vtk_legacy(w, p, &title)?)),
+                    None => Ok(()),
+                };
+                if let Err(e) = written {
+                    io_error = Some(e);
                 }
+                counters.vtk_index += 1;
+                counters.next_vtk += dt_vtk;
             }
-            if let (Some(dt_ck), Some(c)) = (interval, ck) {
-                if s.time() >= counters.next_checkpoint - tol && io_error.is_none() {
-                    while counters.next_checkpoint <= s.time() + tol {
-                        counters.next_checkpoint += dt_ck;
-                    }
-                    if let Err(e) = write_checkpoint(out, &c.record, &counters, &rec, s) {
-                        io_error = Some(e);
-                    }
-                    last_checkpoint = Some(s.time());
+            if let (Some(dt_ck), Some(c)) = (interval, ck)
+                && s.time() >= counters.next_checkpoint - tol
+                && io_error.is_none()
+            {
+                while counters.next_checkpoint <= s.time() + tol {
+                    counters.next_checkpoint += dt_ck;
                 }
+                if let Err(e) = write_checkpoint(out, &c.record, &counters, &rec, s) {
+                    io_error = Some(e);
+                }
+                last_checkpoint = Some(s.time());
             }
             progress.update(s.time(), plan.end_time, s.stats().particle_steps_per_s());
         };

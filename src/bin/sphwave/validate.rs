@@ -693,13 +693,13 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         interval > 0.0,
         "finite and > 0",
     );
-    if let Some(v) = vtk_interval {
-        if v < interval {
-            p.push(format!(
-                "output.vtk_interval = {v}: must be >= gauges.interval = {interval} (snapshots \
+    if let Some(v) = vtk_interval
+        && v < interval
+    {
+        p.push(format!(
+            "output.vtk_interval = {v}: must be >= gauges.interval = {interval} (snapshots \
                  are taken at gauge samples)"
-            ));
-        }
+        ));
     }
     let default_end = match &case.wave {
         Some(w) if regular => w.periods.unwrap_or(8.0) * period,
@@ -1267,15 +1267,15 @@ fn tank_for<const D: usize>(
     if let Some(t) = w.stop_time {
         apply(p, &mut tank, |x| x.stop_time(Some(t)));
     }
-    if let Some(a) = &t.awas {
-        if let Some(settings) = awas_settings(a, p) {
-            tank = tank.awas(settings);
-        }
+    if let Some(a) = &t.awas
+        && let Some(settings) = awas_settings(a, p)
+    {
+        tank = tank.awas(settings);
     }
-    if let Some(gs) = &t.generation {
-        if let Some(generation) = generation_settings(gs, p) {
-            apply(p, &mut tank, |x| x.relaxation_generation(generation));
-        }
+    if let Some(gs) = &t.generation
+        && let Some(generation) = generation_settings(gs, p)
+    {
+        apply(p, &mut tank, |x| x.relaxation_generation(generation));
     }
     // The paddle signal covers the run plus one period (then the paddle holds still): the
     // run's end time, from the command line if given there.
@@ -1399,13 +1399,12 @@ fn sph_flume_rules(cal: &CalPlan, geometry: Option<&Geometry>, p: &mut Problems)
         let at = x / wave.wavelength();
         if let Err(ConfigError::OutOfRange { field, allowed, .. }) =
             t.clone().gauges(&[at]).and_then(|t| t.size())
+            && field == "gauges[0]"
         {
-            if field == "gauges[0]" {
-                p.push(format!(
-                    "calibration.control_x = {x}: must be inside the tank, {at:.4} wavelengths \
+            p.push(format!(
+                "calibration.control_x = {x}: must be inside the tank, {at:.4} wavelengths \
                      {allowed}"
-                ));
-            }
+            ));
         }
     }
     match geometry {
