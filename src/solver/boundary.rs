@@ -371,14 +371,16 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
     let s = super::interaction::record_len(D);
     // Lane-local sums, added in a fixed order below: row[0] = W, row[1..=D] = grad W;
     // a[i][0] += V row[i], a[i][k+1] += V row[i] r_k, rhs[i] += m row[i], vel += V W v.
-    // Each chunk of LANES candidates is first gathered into lane arrays (scalar loads), then
-    // evaluated in a loop of pure arithmetic that vectorises across lanes.
+    // Each chunk of LANES candidates is first gathered into lane arrays (in 2D f64 on AVX-512
+    // by a transpose in registers, else by scalar loads), then evaluated in a loop of pure
+    // arithmetic that vectorises across lanes.
     let mut la = [[[0.0f64; LANES]; 4]; 4];
     let mut lrhs = [[0.0f64; LANES]; 4];
     let mut lvel = [[0.0f64; LANES]; D];
     let mut lany = [0.0f64; LANES];
     let mut nbrs = nbrs;
     let mut last = 0;
+    let put8 = super::interaction::transposed_copy::<T, D>();
     loop {
         let mut r = [[T::zero(); LANES]; D];
         let mut inside = [T::zero(); LANES];
@@ -386,35 +388,59 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         let mut rho = [1.0f64; LANES];
         let mut v = [[0.0f64; LANES]; D];
         let mut got = 0;
-        for l in 0..LANES {
-            // Past the end, lanes repeat the last candidate with a zero mask.
-            let (j, real) = match nbrs.next() {
-                Some(j) => {
-                    last = j;
-                    got += 1;
-                    (j, true)
-                }
-                None => (last, false),
+        let mut idx = [0usize; LANES];
+        for slot in idx.iter_mut() {
+            // Past the end, lanes repeat the last candidate with a zero mask (the list's
+            // iterator keeps returning `None` once it is through).
+            if let Some(j) = nbrs.next() {
+                last = j;
+                got += 1;
+            }
+            *slot = last;
+        }
+        if got == 0 {
+            break;
+        }
+        // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): eight f64
+        // records of eight fields transposed in registers where they are, else copied.
+        let mut f = [[T::zero(); LANES]; 10];
+        if put8 {
+            assert!(idx.iter().all(|&j| j * 8 + 8 <= rec.len()));
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `transposed_copy` holds only for T = f64 with records of 8 fields on a
+            // CPU with AVX-512F; the reads are in `rec` (asserted) and the writes the first
+            // eight rows of `f` (stride LANES = 8).
+            unsafe {
+                super::transpose::transpose8x8(
+                    rec.as_ptr() as *const f64,
+                    &idx,
+                    f.as_mut_ptr() as *mut f64,
+                    LANES,
+                )
             };
-            let rb = &rec[j * s..(j + 1) * s];
-            let xj: [T; D] = std::array::from_fn(|k| rb[k]);
+        } else {
+            for (l, &j) in idx.iter().enumerate() {
+                for k in 0..s {
+                    f[k][l] = rec[j * s + k];
+                }
+            }
+        }
+        for l in 0..LANES {
+            let xj: [T; D] = std::array::from_fn(|k| f[k][l]);
             let rj = ghosts.separation(xg, &xj);
             let mut r2 = T::zero();
             for k in 0..D {
                 r[k][l] = rj[k];
                 r2 += rj[k] * rj[k];
-                v[k][l] = rb[D + k].to_f64_lossless();
+                v[k][l] = f[D + k][l].to_f64_lossless();
             }
-            inside[l] = if real && r2 < rc2 {
+            inside[l] = if l < got && r2 < rc2 {
                 T::one()
             } else {
                 T::zero()
             };
-            m[l] = rb[2 * D + 2].to_f64_lossless();
-            rho[l] = rb[2 * D].to_f64_lossless();
-        }
-        if got == 0 {
-            break;
+            m[l] = f[2 * D + 2][l].to_f64_lossless();
+            rho[l] = f[2 * D][l].to_f64_lossless();
         }
         for l in 0..LANES {
             let mut r2 = T::zero();

@@ -214,6 +214,26 @@ impl<T: Real> Batch<T> {
         }
     }
 
+    /// Stores the records of the eight candidates `idx` (8 fields each, in `rec`) as
+    /// candidates `i .. i + 8`, transposed in registers; only where
+    /// [`transposed_copy`] holds (f64, field-major, AVX-512F), and with `i + 8 <= CAP`.
+    #[inline(always)]
+    fn put8(&mut self, i: usize, rec: &[T], idx: &[usize; 8]) {
+        assert!(i + 8 <= CAP && idx.iter().all(|&b| b * 8 + 8 <= rec.len()));
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `transposed_copy` holds only for T = f64 (so the casts keep the layout) on
+        // a CPU with AVX-512F; the reads are in `rec` and the writes, rows `k * CAP + i ..
+        // k * CAP + i + 8` for k < 8, in `self.rec` (`CAP * REC_MAX` values), as asserted.
+        unsafe {
+            super::transpose::transpose8x8(
+                rec.as_ptr() as *const f64,
+                idx,
+                self.rec.as_mut_ptr().add(i) as *mut f64,
+                CAP,
+            )
+        };
+    }
+
     /// The record of candidate `i` (`s` fields, the rest zero).
     #[inline(always)]
     fn record(&self, i: usize, s: usize) -> [T; REC_MAX] {
@@ -226,6 +246,23 @@ impl<T: Real> Batch<T> {
             };
         }
         r
+    }
+}
+
+/// Whether the candidate batch is filled eight candidates at a time by [`Batch::put8`]: f64
+/// records of eight fields (2D; field-major in the batch) on the AVX-512 path, where it
+/// replaces 64 scalar loads and stores per eight candidates (docs/performance.md, "The
+/// candidate batch transposed in registers"). The values copied are the same either way.
+pub(crate) fn transposed_copy<T: Real, const D: usize>() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::any::TypeId::of::<T>() == std::any::TypeId::of::<f64>()
+            && record_len(D) == 8
+            && super::simd::selected() == super::simd::SimdPath::Avx512
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -281,6 +318,8 @@ struct Ctx<'a, T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D: u
     kind: &'a [ParticleKind],
     corrected: bool,
     shepard: &'a [T],
+    /// [`transposed_copy`].
+    put8: bool,
 }
 
 /// Runs one interaction pass over all particles of the given kinds.
@@ -306,6 +345,7 @@ pub(crate) fn interact<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, co
         kind,
         corrected: derived.pressure_gradient == PressureGradient::Corrected,
         shepard: derived.shepard,
+        put8: transposed_copy::<T, D>(),
     };
     let skip_boundary = !derived.boundary_continuity;
     // Pieces of `piece` particles, each with its own candidate batch on the stack: made once
@@ -374,19 +414,46 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
     let inv_rho_a = T::one() / own[2 * D];
     let mut sums = Sums::<T, D>::new();
     let mut nbrs = c.list.neighbours(a);
+    // A candidate's data beside its record.
+    let extras = |batch: &mut Batch<T>, i: usize, b: usize| {
+        if let Some(vt) = c.visc_vel {
+            for k in 0..D {
+                batch.vt[k * CAP + i] = vt[b][k];
+            }
+        }
+        if c.corrected {
+            batch.sh[i] = c.shepard[b];
+        }
+    };
     loop {
         let mut len = 0;
+        if c.put8 {
+            // Eight at a time; a last group of fewer goes one by one below (the list's
+            // iterator keeps returning `None` once it is through).
+            let mut idx = [0usize; 8];
+            'groups: while len + 8 <= CAP {
+                for j in 0..8 {
+                    let Some(b) = nbrs.next() else {
+                        for (q, &b) in idx[..j].iter().enumerate() {
+                            batch.put(len + q, s, &c.rec[b * s..(b + 1) * s]);
+                            extras(batch, len + q, b);
+                        }
+                        len += j;
+                        break 'groups;
+                    };
+                    idx[j] = b;
+                }
+                batch.put8(len, c.rec, &idx);
+                for (q, &b) in idx.iter().enumerate() {
+                    extras(batch, len + q, b);
+                }
+                len += 8;
+            }
+        }
         while len < CAP {
             let Some(b) = nbrs.next() else { break };
             batch.put(len, s, &c.rec[b * s..(b + 1) * s]);
-            if let Some(vt) = c.visc_vel {
-                for k in 0..D {
-                    batch.vt[k * CAP + len] = vt[b][k];
-                }
-            }
-            if c.corrected {
-                batch.sh[len] = c.shepard[b];
-            }
+            extras(batch, len, b);
             len += 1;
         }
         if len == 0 {
@@ -483,10 +550,11 @@ fn corrected_pressure<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, con
         min_nbr = min_nbr.min(nc.min_shepard[lane]);
     }
     let full = T::lit(pg::CORRECTED_MIN_SHEPARD);
-    if c.shepard[a] > full && min_nbr > full {
-        if let Some(g) = pg::solve_sym::<T, D>(&l, &asym) {
-            return g;
-        }
+    if c.shepard[a] > full
+        && min_nbr > full
+        && let Some(g) = pg::solve_sym::<T, D>(&l, &asym)
+    {
+        return g;
     }
     sym
 }

@@ -38,6 +38,7 @@ mod relaxation;
 mod shifting;
 mod simd;
 mod stats;
+mod transpose;
 
 pub use crate::error::{BlowUpQuantity, SimulationError};
 pub use awas::{Awas, AwasState};
