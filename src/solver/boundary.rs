@@ -403,7 +403,7 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         }
         // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): eight f64
         // records of eight fields transposed in registers where they are, else copied.
-        let mut f = [[T::zero(); LANES]; 10];
+        let mut f = [[T::zero(); LANES]; super::interaction::REC_MAX];
         if put8 {
             assert!(idx.iter().all(|&j| j * 8 + 8 <= rec.len()));
             #[cfg(target_arch = "x86_64")]

@@ -64,7 +64,7 @@ pub const LANES: usize = 8;
 /// more candidates is processed in several batches.
 pub(crate) const CAP: usize = 128;
 /// The largest record (3D): position 3, velocity 3, density, pressure, mass, mask.
-const REC_MAX: usize = 10;
+pub(crate) const REC_MAX: usize = 10;
 
 /// Scalars per particle record in `D` dimensions (see [`pack_records`]).
 pub(crate) const fn record_len(d: usize) -> usize {
