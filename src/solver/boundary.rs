@@ -404,7 +404,7 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): eight f64
         // records of eight fields transposed in registers where they are, else copied.
         let mut f = [[T::zero(); LANES]; super::interaction::REC_MAX];
-        if put8 {
+        if super::interaction::may_transpose::<T, D>() && put8 {
             assert!(idx.iter().all(|&j| j * 8 + 8 <= rec.len()));
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `transposed_copy` holds only for T = f64 with records of 8 fields on a

@@ -256,14 +256,21 @@ impl<T: Real> Batch<T> {
 pub(crate) fn transposed_copy<T: Real, const D: usize>() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::any::TypeId::of::<T>() == std::any::TypeId::of::<f64>()
-            && record_len(D) == 8
-            && super::simd::selected() == super::simd::SimdPath::Avx512
+        may_transpose::<T, D>() && super::simd::selected() == super::simd::SimdPath::Avx512
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
         false
     }
+}
+
+/// The compile-time half of [`transposed_copy`]: f64 records of eight fields. A constant
+/// after monomorphisation, so that in f32 and 3D the transposed copy is not compiled into the
+/// pair loop at all: there, as a branch never taken, it kept the f32 lane loop from
+/// vectorising (docs/performance.md, "The f32 pair loop, scalar again").
+#[inline(always)]
+pub(crate) fn may_transpose<T: Real, const D: usize>() -> bool {
+    std::mem::size_of::<T>() == 8 && record_len(D) == 8
 }
 
 /// Lane-wise partial sums of one particle.
@@ -427,7 +434,7 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
     };
     loop {
         let mut len = 0;
-        if c.put8 {
+        if may_transpose::<T, D>() && c.put8 {
             // Eight at a time; a last group of fewer goes one by one below (the list's
             // iterator keeps returning `None` once it is through).
             let mut idx = [0usize; 8];
