@@ -371,8 +371,8 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
     let s = super::interaction::record_len(D);
     // Lane-local sums, added in a fixed order below: row[0] = W, row[1..=D] = grad W;
     // a[i][0] += V row[i], a[i][k+1] += V row[i] r_k, rhs[i] += m row[i], vel += V W v.
-    // Each chunk of LANES candidates is first gathered into lane arrays (in 2D f64 on AVX-512
-    // by a transpose in registers, else by scalar loads), then evaluated in a loop of pure
+    // Each chunk of LANES candidates is first gathered into lane arrays (in 2D by a transpose
+    // in registers where the SIMD path has one, else by scalar loads), then evaluated in a loop of pure
     // arithmetic that vectorises across lanes.
     let mut la = [[[0.0f64; LANES]; 4]; 4];
     let mut lrhs = [[0.0f64; LANES]; 4];
@@ -404,19 +404,14 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): eight f64
         // records of eight fields transposed in registers where they are, else copied.
         let mut f = [[T::zero(); LANES]; super::interaction::REC_MAX];
-        if super::interaction::may_transpose::<T, D>() && put8 {
+        if super::interaction::may_transpose::<D>() && put8 {
             assert!(idx.iter().all(|&j| j * 8 + 8 <= rec.len()));
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `transposed_copy` holds only for T = f64 with records of 8 fields on a
-            // CPU with AVX-512F; the reads are in `rec` (asserted) and the writes the first
-            // eight rows of `f` (stride LANES = 8).
+            // SAFETY: `transposed_copy` holds only for records of 8 fields, in f64 on a CPU
+            // with AVX-512F and in f32 on one with AVX2; the reads are in `rec` (asserted)
+            // and the writes the first eight rows of `f` (stride LANES = 8).
             unsafe {
-                super::transpose::transpose8x8(
-                    rec.as_ptr() as *const f64,
-                    &idx,
-                    f.as_mut_ptr() as *mut f64,
-                    LANES,
-                )
+                super::transpose::transpose_records(rec, &idx, f.as_mut_ptr() as *mut T, LANES)
             };
         } else {
             for (l, &j) in idx.iter().enumerate() {

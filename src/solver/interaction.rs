@@ -179,13 +179,14 @@ pub(crate) fn shepard_sums<T: Real, K: Kernel, const D: usize>(
         });
 }
 
-/// The candidate records of one particle, copied into a local buffer. In f64 field by field
-/// (field `k` of candidate `i` at `k * CAP + i`), so that the lane loop reads each field of a
-/// chunk's candidates as one contiguous vector: record by record the compiler gathers the
-/// eight f64 lanes of each field (`vgatherqpd`), and the f64 rows ran 1.2-1.4 times slower.
-/// In f32 record by record (candidate `i` at `i * s`, one vector copy per candidate): there
-/// the field-major copy, one scalar store per field, measured 14 % slower on one thread
-/// (docs/performance.md, "The candidate batch field by field").
+/// The candidate records of one particle, copied into a local buffer. In 2D and in f64 field
+/// by field (field `k` of candidate `i` at `k * CAP + i`), so that the lane loop reads each
+/// field of a chunk's candidates as one contiguous vector: record by record the compiler
+/// gathers the eight f64 lanes of each field (`vgatherqpd`), and the f64 rows ran 1.2-1.4
+/// times slower. In 3D f32 record by record (candidate `i` at `i * s`, one vector copy per
+/// candidate): there the field-major copy, one scalar store per field, measured 14 % slower
+/// (docs/performance.md, "The candidate batch field by field"); in 2D the field-major batch
+/// is filled eight candidates at a time by a transpose in registers ([`transposed_copy`]).
 struct Batch<T: Real> {
     rec: [T; CAP * REC_MAX],
     /// The candidates' viscous velocities ([`Derived::visc_vel`]), component `k` of
@@ -196,16 +197,17 @@ struct Batch<T: Real> {
 }
 
 impl<T: Real> Batch<T> {
-    /// Whether records are stored field by field (f64) or record by record (f32).
+    /// Whether records of `s` fields are stored field by field (f64, and 2D f32) or record
+    /// by record (3D f32).
     #[inline(always)]
-    fn field_major() -> bool {
-        std::mem::size_of::<T>() == 8
+    fn field_major(s: usize) -> bool {
+        std::mem::size_of::<T>() == 8 || s == 8
     }
 
     /// Stores `rec` (`s` fields) as candidate `i`.
     #[inline(always)]
     fn put(&mut self, i: usize, s: usize, rec: &[T]) {
-        if Self::field_major() {
+        if Self::field_major(s) {
             for k in 0..s {
                 self.rec[k * CAP + i] = rec[k];
             }
@@ -215,22 +217,17 @@ impl<T: Real> Batch<T> {
     }
 
     /// Stores the records of the eight candidates `idx` (8 fields each, in `rec`) as
-    /// candidates `i .. i + 8`, transposed in registers; only where
-    /// [`transposed_copy`] holds (f64, field-major, AVX-512F), and with `i + 8 <= CAP`.
+    /// candidates `i .. i + 8`, transposed in registers; only where [`transposed_copy`]
+    /// holds, and with `i + 8 <= CAP`.
     #[inline(always)]
     fn put8(&mut self, i: usize, rec: &[T], idx: &[usize; 8]) {
         assert!(i + 8 <= CAP && idx.iter().all(|&b| b * 8 + 8 <= rec.len()));
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: `transposed_copy` holds only for T = f64 (so the casts keep the layout) on
-        // a CPU with AVX-512F; the reads are in `rec` and the writes, rows `k * CAP + i ..
-        // k * CAP + i + 8` for k < 8, in `self.rec` (`CAP * REC_MAX` values), as asserted.
+        // SAFETY: `transposed_copy` holds only for f64 on a CPU with AVX-512F and f32 on one
+        // with AVX2; the reads are in `rec` and the writes, rows `k * CAP + i .. k * CAP + i
+        // + 8` for k < 8, in `self.rec` (`CAP * REC_MAX` values), as asserted.
         unsafe {
-            super::transpose::transpose8x8(
-                rec.as_ptr() as *const f64,
-                idx,
-                self.rec.as_mut_ptr().add(i) as *mut f64,
-                CAP,
-            )
+            super::transpose::transpose_records(rec, idx, self.rec.as_mut_ptr().add(i), CAP)
         };
     }
 
@@ -239,7 +236,7 @@ impl<T: Real> Batch<T> {
     fn record(&self, i: usize, s: usize) -> [T; REC_MAX] {
         let mut r = [T::zero(); REC_MAX];
         for k in 0..s {
-            r[k] = if Self::field_major() {
+            r[k] = if Self::field_major(s) {
                 self.rec[k * CAP + i]
             } else {
                 self.rec[i * s + k]
@@ -249,14 +246,21 @@ impl<T: Real> Batch<T> {
     }
 }
 
-/// Whether the candidate batch is filled eight candidates at a time by [`Batch::put8`]: f64
-/// records of eight fields (2D; field-major in the batch) on the AVX-512 path, where it
-/// replaces 64 scalar loads and stores per eight candidates (docs/performance.md, "The
+/// Whether the candidate batch is filled eight candidates at a time by [`Batch::put8`]:
+/// records of eight fields (2D; field-major in the batch), in f64 on the AVX-512 path (one
+/// zmm register a record) and in f32 on the AVX2 and AVX-512 paths (one ymm register), where
+/// it replaces 64 scalar loads and stores per eight candidates (docs/performance.md, "The
 /// candidate batch transposed in registers"). The values copied are the same either way.
 pub(crate) fn transposed_copy<T: Real, const D: usize>() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        may_transpose::<T, D>() && super::simd::selected() == super::simd::SimdPath::Avx512
+        use super::simd::{SimdPath, selected};
+        may_transpose::<D>()
+            && match selected() {
+                SimdPath::Avx512 => true,
+                SimdPath::Avx2 => std::mem::size_of::<T>() == 4,
+                SimdPath::Baseline => false,
+            }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -264,13 +268,13 @@ pub(crate) fn transposed_copy<T: Real, const D: usize>() -> bool {
     }
 }
 
-/// The compile-time half of [`transposed_copy`]: f64 records of eight fields. A constant
-/// after monomorphisation, so that in f32 and 3D the transposed copy is not compiled into the
-/// pair loop at all: there, as a branch never taken, it kept the f32 lane loop from
-/// vectorising (docs/performance.md, "The f32 pair loop, scalar again").
+/// The compile-time half of [`transposed_copy`]: records of eight fields (2D). A constant
+/// after monomorphisation, so that in 3D the transposed copy is not compiled into the pair
+/// loop at all: as a branch never taken it kept the lanes from vectorising
+/// (docs/performance.md, "The f32 pair loop, scalar again").
 #[inline(always)]
-pub(crate) fn may_transpose<T: Real, const D: usize>() -> bool {
-    std::mem::size_of::<T>() == 8 && record_len(D) == 8
+pub(crate) fn may_transpose<const D: usize>() -> bool {
+    record_len(D) == 8
 }
 
 /// Lane-wise partial sums of one particle.
@@ -434,7 +438,7 @@ fn particle_body<T: Real, K: Kernel, V: Viscosity, F: DensityDiffusion, const D:
     };
     loop {
         let mut len = 0;
-        if may_transpose::<T, D>() && c.put8 {
+        if may_transpose::<D>() && c.put8 {
             // Eight at a time; a last group of fewer goes one by one below (the list's
             // iterator keeps returning `None` once it is through).
             let mut idx = [0usize; 8];

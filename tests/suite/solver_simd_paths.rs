@@ -1,7 +1,7 @@
 //! The pair loop's run-time-selected vector code paths (AVX-512F, AVX2, baseline) compute
 //! bitwise identical results: a short 2D dam break and a 3D box run on every path this CPU
-//! can run (with the conservative and the corrected pressure gradient, and with particle
-//! shifting, whose sums run in lanes as well), and every particle's position, velocity and density (matched by id) must equal
+//! can run (with the conservative and the corrected pressure gradient, with particle
+//! shifting, whose sums run in lanes as well, and with mDBC walls, whose ghost sums do), and every particle's position, velocity and density (matched by id) must equal
 //! the baseline path's as raw floats. The paths run and the ones this CPU lacks are printed
 //! (`--nocapture`); on a CPU with the baseline path only the test compares nothing and says
 //! so.
@@ -11,8 +11,16 @@ use sphwave::physics::{Artificial, Fourtakas, Tait};
 use sphwave::scene::Tank;
 use sphwave::solver::presets::DualSphysics;
 use sphwave::solver::{
-    PressureGradient, Shifting, SimdPath, SolverBuilder, set_simd_path, simd_path,
+    BoundaryMethod, PressureGradient, Shifting, SimdPath, Slip, SolverBuilder, set_simd_path,
+    simd_path,
 };
+
+/// The options a case adds to the dam break: particle shifting, mDBC walls.
+#[derive(Clone, Copy, Default)]
+struct Extra {
+    shifting: bool,
+    mdbc: bool,
+}
 
 fn run<T: Real, const D: usize>(
     inner: [f64; D],
@@ -20,7 +28,7 @@ fn run<T: Real, const D: usize>(
     dp: f64,
     steps: usize,
     form: PressureGradient,
-    shifting: bool,
+    extra: Extra,
 ) -> Vec<(u32, Vec<T>)> {
     let g = 9.81;
     let eos = Tait::water_coefsound(20.0, g, fluid[D - 1]).unwrap();
@@ -31,12 +39,15 @@ fn run<T: Real, const D: usize>(
         .unwrap();
     let mut grav = [0.0; D];
     grav[D - 1] = -g;
-    let s = SolverBuilder::new(p, h, eos, dom)
+    let mut s = SolverBuilder::new(p, h, eos, dom)
         .gravity(grav)
         .viscosity(Artificial::new(0.05, 1.0).unwrap())
         .diffusion(Fourtakas::new(0.1).unwrap())
         .pressure_gradient(form);
-    let mut s: DualSphysics<D, T> = if shifting {
+    if extra.mdbc {
+        s = s.boundary(BoundaryMethod::Mdbc(Slip::WallVelocity));
+    }
+    let mut s: DualSphysics<D, T> = if extra.shifting {
         s.shifting(Shifting::new(dp).unwrap())
     } else {
         s
@@ -65,11 +76,11 @@ fn compare<T: Real, const D: usize>(
     dp: f64,
     steps: usize,
     form: PressureGradient,
-    shifting: bool,
+    extra: Extra,
 ) -> Vec<SimdPath> {
     set_simd_path(Some(SimdPath::Baseline)).unwrap();
     assert_eq!(simd_path(), SimdPath::Baseline);
-    let base = run::<T, D>(inner, fluid, dp, steps, form, shifting);
+    let base = run::<T, D>(inner, fluid, dp, steps, form, extra);
     let mut compared = Vec::new();
     for path in SimdPath::available() {
         if path == SimdPath::Baseline {
@@ -77,7 +88,7 @@ fn compare<T: Real, const D: usize>(
         }
         set_simd_path(Some(path)).unwrap();
         assert_eq!(simd_path(), path);
-        let out = run::<T, D>(inner, fluid, dp, steps, form, shifting);
+        let out = run::<T, D>(inner, fluid, dp, steps, form, extra);
         let differing = out.iter().zip(&base).filter(|(a, b)| a != b).count();
         assert_eq!(
             differing,
@@ -102,34 +113,48 @@ fn vector_paths_are_bitwise_identical() {
         .collect();
     let cons = PressureGradient::Conservative;
     let corr = PressureGradient::Corrected;
+    let none = Extra::default();
+    let shift = Extra {
+        shifting: true,
+        ..none
+    };
+    let mdbc = Extra { mdbc: true, ..none };
     for (case, compared) in [
         (
             "2D f32",
-            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, false),
+            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, none),
+        ),
+        (
+            "2D f32, mDBC",
+            compare::<f32, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, mdbc),
+        ),
+        (
+            "2D f64, mDBC",
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, mdbc),
         ),
         (
             "2D f64",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, false),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, none),
         ),
         (
             "2D f64, corrected pressure gradient",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, corr, false),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, corr, none),
         ),
         (
             "2D f64, shifting",
-            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, true),
+            compare::<f64, 2>([0.4, 0.3], [0.1, 0.2], 0.01, 150, cons, shift),
         ),
         (
             "3D f32, shifting",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, true),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, shift),
         ),
         (
             "3D f32",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, false),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, cons, none),
         ),
         (
             "3D f32, corrected pressure gradient",
-            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, corr, false),
+            compare::<f32, 3>([0.2, 0.1, 0.2], [0.06, 0.1, 0.1], 0.01, 20, corr, none),
         ),
     ] {
         let names: Vec<&str> = compared.iter().map(|p| p.name()).collect();
