@@ -34,6 +34,11 @@ use sphwave::tank::{
 use sphwave::wave::synthesis::{Band, random_sea};
 use sphwave::wave::{G, JonswapNormalisation, Spacing, Spectrum, wavenumber};
 
+// The test suite includes this example, as it does two others that load this file too.
+#[allow(clippy::duplicate_mod)]
+#[path = "common/args.rs"]
+mod args;
+
 /// The gauges of the separation (wavelengths from the paddle; spacings 0.1 to 0.5 wavelengths,
 /// none a multiple of a half).
 pub const GAUGES: [f64; 4] = [0.5, 0.6, 0.75, 1.0];
@@ -221,22 +226,10 @@ fn sea_reflection(
     Ok((out.sqrt(), back.sqrt()))
 }
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-}
-
 #[allow(dead_code)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let num = |name: &str, d: f64| -> Result<f64, Box<dyn std::error::Error>> {
-        Ok(match arg(&args, name) {
-            Some(v) => v.parse()?,
-            None => d,
-        })
-    };
+    let args = args::Args::from_env();
+    let num = |name: &str, d: f64| args.get(name, d);
     let d = Settings::default();
     let s = Settings {
         dp: num("--dp", d.dp)?,
@@ -244,16 +237,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         from: num("--from", d.from)?,
         window: num("--window", d.window)?,
         end: num("--end", d.end)?,
-        gain: match arg(&args, "--gain").as_deref() {
+        gain: match args.value("--gain")? {
             None | Some("design") => AwasGain::Design,
             Some("long_wave") => AwasGain::LongWave,
             Some(other) => return Err(format!("--gain {other}: design or long_wave").into()),
         },
-        sea: args.iter().any(|a| a == "--sea"),
+        sea: args.has("--sea"),
     };
     let without = run(&s, false)?;
     let with = run(&s, true)?;
-    if args.iter().any(|a| a == "--json") {
+    if args.has("--json") {
         println!(
             "{{\"kr_without_awas\": {:.4}, \"kr_with_awas\": {:.4}, \"periods\": {}, \
              \"window_periods\": [{}, {}], \"stop_periods\": {}, \

@@ -23,16 +23,13 @@ use sphwave::tank::{SphFlume, WaveTank};
 use sphwave::wave::synthesis::Band;
 use sphwave::wave::{JonswapNormalisation, Spectrum};
 
+#[path = "common/args.rs"]
+mod args;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let json = args.iter().any(|a| a == "--json");
-    let value = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let max_iterations: usize = value("--iterations").map_or(Ok(6), |s| s.parse())?;
+    let args = args::Args::from_env();
+    let json = args.has("--json");
+    let max_iterations: usize = args.get("--iterations", 6)?;
     let (fp, crest) = (0.75, 0.04);
     let band = Band::new(0.6, 0.9)?;
     let tank = WaveTank::<2>::new(
@@ -82,8 +79,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }),
     };
     report(&history, converged, json);
-    if let Some(dir) = value("--out") {
-        std::fs::create_dir_all(&dir)?;
+    if let Some(dir) = args.value("--out")? {
+        std::fs::create_dir_all(dir)?;
         history.write_components_csv(std::fs::File::create(format!(
             "{dir}/irregular_components.csv"
         ))?)?;

@@ -18,20 +18,17 @@ use sphwave::kernel::WendlandC2;
 use sphwave::physics::{Fourtakas, Laminar};
 use sphwave::tank::{SphFlume, WaveTank};
 
+#[path = "common/args.rs"]
+mod args;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let json = args.iter().any(|a| a == "--json");
-    let value = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let periods: Vec<f64> = match value("--period") {
-        Some(t) => vec![t.parse()?],
+    let args = args::Args::from_env();
+    let json = args.has("--json");
+    let periods: Vec<f64> = match args.parse("--period")? {
+        Some(t) => vec![t],
         None => vec![0.8, 1.2, 1.6],
     };
-    let out = value("--out");
+    let out = args.value("--out")?;
     let height = 0.04;
     for period in periods {
         let tank = WaveTank::<2>::regular(height, period)?

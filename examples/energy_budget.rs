@@ -23,6 +23,9 @@ use sphwave::solver::{Energy, EnergyRates, Solver};
 use sphwave::tank::{Drive, WaveTank};
 use sphwave::wave::MotionSeries;
 
+#[path = "common/args.rs"]
+mod args;
+
 /// The integrated budget of one run.
 struct Budget {
     e0: Energy,
@@ -85,23 +88,14 @@ fn fields(b: &Budget) -> Vec<(&'static str, f64)> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let json = args.iter().any(|a| a == "--json");
-    let periods: f64 = args
-        .iter()
-        .position(|a| a == "--periods")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(8.0);
+    let args = args::Args::from_env();
+    let json = args.has("--json");
+    let periods: f64 = args.get("--periods", 8.0)?;
     let end = periods * 0.8;
     // `--c2-alpha A`: Wendland C2 with artificial viscosity alpha = A (the set-up the default
     // case had before Wendland C4 and laminar viscosity: A = 0.01).
-    let alpha: Option<f64> = args
-        .iter()
-        .position(|a| a == "--c2-alpha")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok());
-    let r = if args.iter().any(|a| a == "--local-reference") {
+    let alpha: Option<f64> = args.parse("--c2-alpha")?;
+    let r = if args.has("--local-reference") {
         HydrostaticReference::Local
     } else {
         HydrostaticReference::Surface

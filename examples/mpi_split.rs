@@ -28,6 +28,9 @@ use sphwave::tank::WaveTank;
 use std::process::ExitCode;
 use std::time::Instant;
 
+#[path = "common/args.rs"]
+mod args;
+
 fn dam_break<const D: usize>(tank: [f64; D], column: [f64; D], dp: f64) -> DualSphysics<D> {
     let g = 9.81;
     let hcol = column[D - 1];
@@ -122,14 +125,10 @@ where
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().collect();
-    let case = args
-        .iter()
-        .position(|a| a == "--case")
-        .and_then(|i| args.get(i + 1))
-        .map_or("dambreak2d", String::as_str);
+    let args = args::Args::from_env();
+    let case = args::or_exit(args.value("--case")).unwrap_or("dambreak2d");
     // `--time`: the split run only, for timings (no comparison).
-    let cmp = !args.iter().any(|a| a == "--time");
+    let cmp = !args.has("--time");
     let Some(comm) = MpiComm::init() else {
         eprintln!("MPI could not be initialised with serialized threading");
         return ExitCode::FAILURE;

@@ -105,6 +105,9 @@ use sphwave::wave::LinearWave;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+#[path = "common/args.rs"]
+mod args;
+
 const DEPTH: f64 = 0.3;
 const HEIGHT: f64 = 0.04;
 const PERIOD: f64 = 0.8;
@@ -114,14 +117,6 @@ const RHO0: f64 = 1000.0;
 const PER_PERIOD: usize = 40;
 /// The fits start at this period.
 const FIT_FROM_PERIOD: f64 = 2.0;
-
-fn arg(args: &[String], name: &str, default: f64) -> f64 {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
 
 /// Least-squares slope of `y` against `x`.
 fn slope(x: &[f64], y: &[f64]) -> f64 {
@@ -305,31 +300,28 @@ fn last_period_mean(y: &[f64]) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let dp_nominal = arg(&args, "--dp", 0.02);
-    let alpha = arg(&args, "--alpha", 0.01);
-    let nu = arg(&args, "--laminar", 0.0);
-    let delta = arg(&args, "--delta", 0.1);
-    let coefh = arg(&args, "--coefh", 1.3);
-    let coefsound = arg(&args, "--coefsound", 10.0);
-    let cfl = arg(&args, "--cfl", 0.2);
-    let periods = arg(&args, "--periods", 10.0);
-    let nwav = arg(&args, "--wavelengths", 1.0).round().max(1.0) as usize;
-    let n_gauges = arg(&args, "--gauges", 48.0).round().max(8.0) as usize;
-    let threads = arg(&args, "--threads", 0.0) as usize;
-    let json = args.iter().any(|a| a == "--json");
-    let shift_arg = args
-        .iter()
-        .position(|a| a == "--shifting")
-        .and_then(|i| args.get(i + 1))
-        .map(String::as_str);
+    let args = args::Args::from_env();
+    let arg = |name: &str, default: f64| args.get(name, default);
+    let dp_nominal = arg("--dp", 0.02)?;
+    let alpha = arg("--alpha", 0.01)?;
+    let nu = arg("--laminar", 0.0)?;
+    let delta = arg("--delta", 0.1)?;
+    let coefh = arg("--coefh", 1.3)?;
+    let coefsound = arg("--coefsound", 10.0)?;
+    let cfl = arg("--cfl", 0.2)?;
+    let periods = arg("--periods", 10.0)?;
+    let nwav = arg("--wavelengths", 1.0)?.round().max(1.0) as usize;
+    let n_gauges = arg("--gauges", 48.0)?.round().max(8.0) as usize;
+    let threads = arg("--threads", 0.0)? as usize;
+    let json = args.has("--json");
+    let shift_arg = args.value("--shifting")?;
     let surface = match shift_arg {
         None => None,
         Some("scaled") => Some(SurfaceTreatment::Scaled),
         Some("tangential") => Some(SurfaceTreatment::Tangential),
         Some(v) => return Err(format!("--shifting {v}: must be scaled or tangential").into()),
     };
-    let form = if args.iter().any(|a| a == "--corrected") {
+    let form = if args.has("--corrected") {
         PressureGradient::Corrected
     } else {
         PressureGradient::Conservative
@@ -384,7 +376,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cfl,
         end,
     };
-    let c4 = args.iter().any(|a| a == "--c4");
+    let c4 = args.has("--c4");
     let (ke, noise, steps, wall_s) = if c4 {
         simulate_with::<WendlandC4>(builder, nu, alpha, diffusion, &opts, &mut rec)?
     } else {

@@ -15,6 +15,9 @@ use sphwave::physics::{Fourtakas, Laminar};
 use sphwave::solver::presets::WaveTankDefault2d;
 use sphwave::tank::WaveTank;
 
+#[path = "common/args.rs"]
+mod args;
+
 /// A uniform number in [-1, 1) from a 64-bit linear congruential state (Knuth's MMIX
 /// constants), advanced in place.
 fn uniform(state: &mut u64) -> f64 {
@@ -57,21 +60,17 @@ fn run<T: Real>(seed: u64, jitter: f64) -> Vec<f64> {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |f: &str| {
-        args.iter()
-            .position(|a| a == f)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let seeds: u64 = value("--seeds").and_then(|s| s.parse().ok()).unwrap_or(3);
-    let jitter: f64 = value("--jitter")
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1e-7);
-    let precisions: Vec<&str> = match value("--precision").as_deref() {
+    let args = args::Args::from_env();
+    let seeds: u64 = args::or_exit(args.get("--seeds", 3));
+    let jitter: f64 = args::or_exit(args.get("--jitter", 1e-7));
+    let precisions: Vec<&str> = match args::or_exit(args.value("--precision")) {
         Some("f64") => vec!["f64"],
         Some("f32") => vec!["f32"],
-        _ => vec!["f64", "f32"],
+        None => vec!["f64", "f32"],
+        Some(other) => {
+            eprintln!("--precision {other}: f64 or f32");
+            std::process::exit(2)
+        }
     };
     for t in precisions {
         let mut rows = Vec::new();

@@ -30,6 +30,11 @@ use sphwave::tank::{
     Absorber, HarmonicReport, RelaxationGeneration, TankScene, WaveTank, reflection_least_squares,
 };
 
+// The test suite includes this example, as it does two others that load this file too.
+#[allow(clippy::duplicate_mod)]
+#[path = "common/args.rs"]
+mod args;
+
 /// Gauges of the generation runs (wavelengths from the paddle; the zone ends at 1).
 pub const GENERATION_GAUGES: [f64; 5] = [1.0, 1.5, 2.0, 2.25, 2.5];
 /// Gauges of the absorption runs; the separation uses the last four.
@@ -189,20 +194,19 @@ pub fn sea(dp: f64, zone: bool) -> Result<Vec<f64>, Box<dyn std::error::Error>> 
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let json = args.iter().any(|a| a == "--json");
-    let vertical = args.iter().any(|a| a == "--vertical");
-    let value = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let dp: f64 = value("--dp").map_or(Ok(0.02), |s| s.parse())?;
-    let rate: f64 = value("--rate").map_or(Ok(RelaxationZone::DEFAULT_RATE), |s| s.parse())?;
-    let absorbing_rate: f64 = value("--absorbing-rate")
-        .map_or(Ok(RelaxationZone::DEFAULT_ABSORBING_RATE), |s| s.parse())?;
-    let only = value("--only");
+    let args = args::Args::from_env();
+    let json = args.has("--json");
+    let vertical = args.has("--vertical");
+    let dp: f64 = args.get("--dp", 0.02)?;
+    let rate: f64 = args.get("--rate", RelaxationZone::DEFAULT_RATE)?;
+    let absorbing_rate: f64 =
+        args.get("--absorbing-rate", RelaxationZone::DEFAULT_ABSORBING_RATE)?;
+    let only = args.value("--only")?;
+    if let Some(o) = only
+        && !["generation", "absorption", "sea"].contains(&o)
+    {
+        return Err(format!("--only {o}: generation, absorption or sea").into());
+    }
     let mut doc = Vec::new();
     let list = |v: &[f64]| {
         v.iter()
@@ -210,7 +214,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    if only.as_deref().is_none_or(|o| o == "generation") {
+    if only.is_none_or(|o| o == "generation") {
         let (z, p) = generation(dp, rate, vertical)?;
         if !json {
             println!("generation (dp {dp}, rate {rate} /s, vertical {vertical}):");
@@ -225,7 +229,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             list(&p)
         ));
     }
-    if only.as_deref().is_none_or(|o| o == "absorption") {
+    if only.is_none_or(|o| o == "absorption") {
         let (kr_relaxation, kr_damping) = absorption(dp, absorbing_rate)?;
         if !json {
             println!("absorption: Kr relaxation {kr_relaxation:.4}, damping {kr_damping:.4}");
@@ -234,7 +238,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "\"absorption\": {{\"kr_relaxation\": {kr_relaxation:.6}, \"kr_damping\": {kr_damping:.6}}}"
         ));
     }
-    if only.as_deref() == Some("sea") {
+    if only == Some("sea") {
         let (z, p) = (sea(dp, true)?, sea(dp, false)?);
         if !json {
             println!("JONSWAP sea, root band energy over the target (0.9-1.7 Hz):");

@@ -42,6 +42,11 @@ use sphwave::tank::{Absorber, AwasSettings, Drive, WaveTank};
 use sphwave::wave::synthesis::{Band, LinearSea, focused_group, random_sea};
 use sphwave::wave::{G, JonswapNormalisation, PaddleConfig, PaddleKind, Spacing, Spectrum};
 
+// The test suite includes this example, as it does two others that load this file too.
+#[allow(clippy::duplicate_mod)]
+#[path = "common/args.rs"]
+mod args;
+
 /// Still water depth (m).
 pub const DEPTH: f64 = 0.3;
 /// Peak frequency (Hz).
@@ -225,46 +230,28 @@ pub fn run(s: &Settings, second: bool) -> Result<Outcome, Box<dyn std::error::Er
     })
 }
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-}
-
 #[allow(dead_code)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
+    let args = args::Args::from_env();
     let d = Settings::default();
     let s = Settings {
-        dp: match arg(&args, "--dp") {
-            Some(v) => v.parse()?,
-            None => d.dp,
-        },
-        sea: args.iter().any(|a| a == "--sea"),
-        window: match arg(&args, "--window") {
-            Some(v) => v.parse()?,
-            None => d.window,
-        },
-        awas: args.iter().any(|a| a == "--awas"),
-        fp: match arg(&args, "--fp") {
-            Some(v) => v.parse()?,
-            None => d.fp,
-        },
-        reference: match arg(&args, "--reference").as_deref() {
+        dp: args.get("--dp", d.dp)?,
+        sea: args.has("--sea"),
+        window: args.get("--window", d.window)?,
+        awas: args.has("--awas"),
+        fp: args.get("--fp", d.fp)?,
+        reference: match args.value("--reference")? {
             None => d.reference,
             Some("surface") => HydrostaticReference::Surface,
             Some("local") => HydrostaticReference::Local,
             Some("pair") => HydrostaticReference::Pair,
             Some(o) => return Err(format!("--reference {o}: surface, local or pair").into()),
         },
-        bins: args.iter().any(|a| a == "--bins"),
-        damping_start: arg(&args, "--damping-start")
-            .map(|v| v.parse())
-            .transpose()?,
+        bins: args.has("--bins"),
+        damping_start: args.parse("--damping-start")?,
     };
-    let order = arg(&args, "--order").unwrap_or_else(|| "both".into());
-    let (first, second) = match order.as_str() {
+    let order = args.value("--order")?.unwrap_or("both");
+    let (first, second) = match order {
         "first" => (Some(run(&s, false)?), None),
         "second" => (None, Some(run(&s, true)?)),
         "both" => (Some(run(&s, false)?), Some(run(&s, true)?)),
@@ -286,7 +273,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             o.wall_s
         )
     };
-    if args.iter().any(|a| a == "--json") {
+    if args.has("--json") {
         let mut parts = Vec::new();
         if let Some(o) = &second {
             parts.push(json(o));

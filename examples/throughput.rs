@@ -25,6 +25,9 @@ use sphwave::solver::presets::{DualSphysics, WaveTankDefault2d};
 use sphwave::solver::{Shifting, Solver, SolverBuilder};
 use sphwave::tank::WaveTank;
 
+#[path = "common/args.rs"]
+mod args;
+
 const G: f64 = 9.81;
 
 /// The neighbour-list skin (fraction of the support radius), from `--skin`.
@@ -153,22 +156,25 @@ fn run_case(name: &str, steps: Option<usize>, threads: usize) -> Option<f64> {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |f: &str| {
-        args.iter()
-            .position(|a| a == f)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let steps: Option<usize> = value("--steps").and_then(|s| s.parse().ok());
-    if let Some(s) = value("--skin").and_then(|s| s.parse().ok()) {
+    let args = args::Args::from_env();
+    let steps: Option<usize> = args::or_exit(args.parse("--steps"));
+    if let Some(s) = args::or_exit(args.parse("--skin")) {
         SKIN.set(s).expect("set once");
     }
-    let threads: Vec<usize> = value("--threads")
-        .map(|t| t.split(',').filter_map(|x| x.parse().ok()).collect())
-        .unwrap_or_else(|| vec![1, 2]);
-    let cases: Vec<String> = match value("--case") {
-        Some(c) => vec![c],
+    let threads: Vec<usize> = match args::or_exit(args.value("--threads")) {
+        Some(t) => t
+            .split(',')
+            .map(|x| {
+                x.parse().unwrap_or_else(|_| {
+                    eprintln!("--threads {t}: a comma-separated list of thread counts");
+                    std::process::exit(2)
+                })
+            })
+            .collect(),
+        None => vec![1, 2],
+    };
+    let cases: Vec<String> = match args::or_exit(args.value("--case")) {
+        Some(c) => vec![c.to_string()],
         None => [
             "tank2d_f32",
             "tank2d_f64",
