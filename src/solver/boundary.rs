@@ -372,8 +372,8 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
     // Lane-local sums, added in a fixed order below: row[0] = W, row[1..=D] = grad W;
     // a[i][0] += V row[i], a[i][k+1] += V row[i] r_k, rhs[i] += m row[i], vel += V W v.
     // Each chunk of LANES candidates is first gathered into lane arrays (in 2D by a transpose
-    // in registers where the SIMD path has one, else by scalar loads), then evaluated in a loop of pure
-    // arithmetic that vectorises across lanes.
+    // in registers where the SIMD path has one, else by scalar loads), then evaluated in a
+    // loop of pure arithmetic that vectorises across lanes.
     let mut la = [[[0.0f64; LANES]; 4]; 4];
     let mut lrhs = [[0.0f64; LANES]; 4];
     let mut lvel = [[0.0f64; LANES]; D];
@@ -401,8 +401,9 @@ fn ghost_sums_body<T: Real, K: Kernel, const D: usize>(
         if got == 0 {
             break;
         }
-        // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): eight f64
-        // records of eight fields transposed in registers where they are, else copied.
+        // The chunk's records field by field (field `k` of lane `l` at `f[k][l]`): records of
+        // eight fields (2D) transposed in registers where the path has it
+        // ([`super::interaction::transposed_copy`]), else copied.
         let mut f = [[T::zero(); LANES]; super::interaction::REC_MAX];
         if super::interaction::may_transpose::<D>() && put8 {
             assert!(idx.iter().all(|&j| j * 8 + 8 <= rec.len()));
