@@ -419,16 +419,19 @@ impl<const D: usize> WaveTank<D> {
         ))
     }
 
-    /// The paddle's displacement against time. A generated signal is referred to its value
-    /// at `t = 0`, so that the paddle starts where it was built: without a ramp a signal need
-    /// not start at zero (a sea or a focused group synthesised over its record, or a regular
-    /// wave of nonzero phase), and the paddle would otherwise jump by that much in the first
-    /// step. A ramped signal starts at zero and is unchanged.
+    /// The paddle's displacement against time, referred to its value at `t = 0`, so that the
+    /// paddle starts where it was built: without a ramp a generated signal need not start at
+    /// zero (a sea or a focused group synthesised over its record, or a regular wave of
+    /// nonzero phase), and a motion file may hold positions in its own frame (a flume's
+    /// paddle positions, say); the paddle would otherwise jump by that much in the first step.
+    /// DualSPHysics moves an object by the differences of its file's positions from the first
+    /// one (`JMotionMovActive::DfConfig` starts from `DfPos[0]`), which is the same motion. A
+    /// signal that starts at zero (every ramped one) is unchanged.
     fn signal(&self, paddle: &PaddleConfig) -> Result<MotionSeries, ConfigError> {
         let signal = self.generated_signal(paddle)?;
-        match (&self.drive, signal.position().first()) {
-            (Drive::Series(_), _) | (_, None | Some(0.0)) => Ok(signal),
-            (_, Some(&x0)) => MotionSeries::new(
+        match signal.position_at(0.0) {
+            0.0 => Ok(signal),
+            x0 => MotionSeries::new(
                 signal.time().to_vec(),
                 signal.position().iter().map(|x| x - x0).collect(),
             ),

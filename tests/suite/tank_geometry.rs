@@ -188,6 +188,37 @@ fn narrow_3d_flume_with_walls_or_periodic() {
     }
 }
 
+#[test]
+fn a_motion_file_in_its_own_frame_starts_where_the_paddle_was_built() {
+    // Positions 0.05 m off the paddle's rest position (a file written in a flume's own
+    // frame), starting at t = 0.1 s: held at 0.05 m before, then a stroke of 1 cm. As in
+    // DualSPHysics, which moves an object by the differences from the file's first position,
+    // the paddle starts at rest where it was built and moves by the file's differences.
+    let file = MotionSeries::new(vec![0.1, 0.5, 0.9], vec![0.05, 0.06, 0.05]).unwrap();
+    let scene = WaveTank::<2>::regular(0.04, 0.8)
+        .unwrap()
+        .dp(0.05)
+        .unwrap()
+        .duration(1.0)
+        .unwrap()
+        .drive(Drive::Series(file.clone()))
+        .build::<f64>()
+        .unwrap();
+    let sig = &scene.signal;
+    assert_eq!(sig.position_at(0.0), 0.0);
+    assert_eq!(sig.time(), file.time());
+    // The same motion otherwise: the file less 0.05 m, to one subtraction's round-off
+    // (below 1e-17 m; margin to 1e-15 m).
+    let worst = file
+        .position()
+        .iter()
+        .zip(sig.position())
+        .map(|(f, p)| (f - 0.05 - p).abs())
+        .fold(0.0f64, f64::max);
+    assert!(worst < 1e-15, "{worst:e}");
+    assert!((sig.position_at(0.5) - 0.01).abs() < 1e-15);
+}
+
 /// The still-water level read by the tank's gauges after `settle` seconds with the paddle held
 /// still (its signal a displacement of zero): the largest |eta| over the gauges and the samples
 /// (every 0.1 s) from `settle / 2` on, in units of dp, and the same at t = 0.

@@ -158,7 +158,9 @@ pub struct WaveSection {
     pub t_focus: Option<f64>,
     /// Where the spectrum/focused target is given (m from the paddle; default 0).
     pub target_x: Option<f64>,
-    /// `motion_file`: path of a two-column `time position` file (relative to the case file).
+    /// `motion_file`: path of a two-column `time position` file (relative to the case file);
+    /// the paddle moves by the positions' differences from the position at t = 0, as
+    /// DualSPHysics does, so a file in another frame does not make it jump.
     pub file: Option<String>,
 }
 
