@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release --example periodic_wave -- [--dp 0.02] [--alpha 0.01] [--delta 0.1]
 //!  [--laminar NU] [--coefh 1.3] [--coefsound 10] [--cfl 0.2] [--periods 10]
-//!  [--wavelengths 1] [--gauges 48] [--threads N] [--c4] [--corrected] [--shifting scaled|tangential] [--json]`
+//!  [--wavelengths 1] [--gauges 48] [--threads N] [--c4] [--corrected] [--shifting scaled|tangential]
+//!  [--filter RATE] [--json]`
 //!
 //! Set-up: the default case's wave (H = 0.04 m, T = 0.8 s, depth d = 0.3 m, g = 9.81 m/s^2),
 //! wavenumber k from the linear dispersion relation `omega^2 = g k tanh(k d)`; the domain is
@@ -18,7 +19,8 @@
 //! delta = 0.1, Symplectic, CFL 0.2 (`--cfl`), no shifting, the conservative pressure gradient
 //! (`--corrected`: the corrected form, `solver/pressure_gradient.rs`; `--shifting`: particle
 //! shifting with DualSPHysics's defaults and the given surface treatment; `--c4`: the
-//! Wendland C4 kernel instead of C2, same h).
+//! Wendland C4 kernel instead of C2, same h; `--filter RATE`: the velocity filter of particle
+//! noise at RATE 1/s, `sphwave::solver::VelocityFilter`, every 10 steps).
 //!
 //! Initial state, linear Airy theory (Dean & Dalrymple 1991, sections 4.4-4.6), `a = H/2`,
 //! `omega = 2 pi / T`, `theta = k x0 - omega t` at `t = 0`, `(x0, z0)` the rest position
@@ -100,6 +102,7 @@ use sphwave::probe::{GaugeRecorder, SurfaceGauge};
 use sphwave::scene::{ConvexRegion, HalfSpace, assign_normals_in, boundary_layers};
 use sphwave::solver::{
     BoundaryMethod, PressureGradient, Shifting, Slip, SolverBuilder, SurfaceTreatment,
+    VelocityFilter,
 };
 use sphwave::wave::LinearWave;
 use std::f64::consts::PI;
@@ -216,6 +219,7 @@ struct Options {
     shifting: Option<Shifting>,
     cfl: f64,
     end: f64,
+    filter: Option<VelocityFilter>,
 }
 
 /// What [`simulate`] returns: the kinetic energies and their noise parts (J/m) at every
@@ -263,6 +267,7 @@ fn simulate<K: Kernel, V: Viscosity + Default>(
         shifting,
         cfl,
         end,
+        filter,
     } = *opts;
     let s: SolverBuilder<2, K, V, Symplectic, Fourtakas, f64> =
         SolverBuilder::new(particles, h, eos, domain)
@@ -272,8 +277,12 @@ fn simulate<K: Kernel, V: Viscosity + Default>(
             .boundary(BoundaryMethod::Mdbc(Slip::WallVelocity))
             .pressure_gradient(form)
             .cfl(cfl);
-    let mut s = match shifting {
+    let s = match shifting {
         Some(sh) => s.shifting(sh),
+        None => s,
+    };
+    let mut s = match filter {
+        Some(f) => s.velocity_filter(f),
         None => s,
     }
     .build()?;
@@ -375,6 +384,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         shifting,
         cfl,
         end,
+        filter: match args.value("--filter")? {
+            None => None,
+            Some(v) => Some(VelocityFilter::new(
+                v.parse()
+                    .map_err(|_| format!("--filter {v}: not a valid f64"))?,
+            )?),
+        },
     };
     let c4 = args.has("--c4");
     let (ke, noise, steps, wall_s) = if c4 {

@@ -61,6 +61,7 @@ struct Shared<T: Real, const D: usize> {
     damping: Vec<DampingZone>,
     relaxation: Vec<RelaxationZone>,
     shifting: Option<Shifting>,
+    velocity_filter: Option<super::VelocityFilter>,
     pressure_gradient: PressureGradient,
     skin: f64,
 }
@@ -109,6 +110,7 @@ impl<
                 damping: Vec::new(),
                 relaxation: Vec::new(),
                 shifting: None,
+                velocity_filter: None,
                 pressure_gradient: PressureGradient::Conservative,
                 skin: DEFAULT_SKIN,
             },
@@ -204,6 +206,14 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
     /// [`Solver::apply_shifting`]).
     pub fn shifting(mut self, shifting: Shifting) -> Self {
         self.c.shifting = Some(shifting);
+        self
+    }
+
+    /// Turns the velocity filter of particle noise on (off by default; see
+    /// [`super::VelocityFilter`] and [`Solver::apply_velocity_filter`]). Its buffers are
+    /// allocated at build time.
+    pub fn velocity_filter(mut self, filter: super::VelocityFilter) -> Self {
+        self.c.velocity_filter = Some(filter);
         self
     }
 
@@ -337,6 +347,9 @@ impl<T: Real, const D: usize> Shared<T, D> {
             dp,
             motion_time: 0.0,
             shifting: c.shifting.map(|s| super::shifting::ShiftState::new(s, n)),
+            velocity_filter: c
+                .velocity_filter
+                .map(|f| super::velocity_filter::FilterState::new(f, n)),
             cfl: c.cfl,
             dt_min: c.dt_min,
             density_band: (T::lit(lo), T::lit(hi)),

@@ -46,6 +46,7 @@ pub(super) struct Common<T: Real, const D: usize> {
     /// The time the boundaries were last moved to (s): the stage time of the motions.
     pub(super) motion_time: f64,
     pub(super) shifting: Option<super::shifting::ShiftState<T, D>>,
+    pub(super) velocity_filter: Option<super::velocity_filter::FilterState<T, D>>,
     pub(super) cfl: f64,
     pub(super) dt_min: f64,
     pub(super) density_band: (T, T),

@@ -39,6 +39,7 @@ mod shifting;
 mod simd;
 mod stats;
 mod transpose;
+mod velocity_filter;
 
 pub use crate::error::{BlowUpQuantity, SimulationError};
 pub use awas::{Awas, AwasState};
@@ -56,6 +57,7 @@ pub use relaxation::{RelaxationWeight, RelaxationZone};
 pub use shifting::{ShiftMode, Shifting, SurfaceTreatment};
 pub use simd::{SimdPath, set_baseline_simd_only, set_simd_path, simd_path};
 pub use stats::{PhaseTimes, RunStats};
+pub use velocity_filter::VelocityFilter;
 
 use crate::dim::Vector;
 use crate::integrator::Symplectic;
@@ -129,6 +131,13 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
             (t1 - start).as_secs_f64() - (self.c.rates_s - rates_before);
         if self.c.shifting.is_some() {
             self.apply_shifting(dt);
+        }
+        // After every `interval`-th step (the step count is part of the checkpoint, so a
+        // resumed run filters at the same steps).
+        if let Some(f) = &self.c.velocity_filter
+            && (self.c.stats.steps + 1).is_multiple_of(f.config.interval())
+        {
+            self.apply_velocity_filter(dt);
         }
         let t2 = Instant::now();
         self.c.stats.phases.shifting += (t2 - t1).as_secs_f64();
@@ -411,7 +420,8 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         let rates = b(&self.c.acc) + b(&self.c.drho) + b(&self.c.visc_dt) + b(&self.c.pairs);
         let mdbc =
             b(&self.c.mdbc_rho) + b(&self.c.vel_int) + b(&self.c.ghost_pos) + b(&self.c.mdbc_on);
-        let shifting = self.c.shifting.as_ref().map_or(0, |s| s.bytes());
+        let shifting = self.c.shifting.as_ref().map_or(0, |s| s.bytes())
+            + self.c.velocity_filter.as_ref().map_or(0, |f| f.bytes());
         particles
             + state
             + rates
@@ -519,26 +529,9 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         if self.c.shifting.is_none() {
             return;
         }
-        // A split run's copies: the owners' state after the integrator.
-        partition::refresh_state(&mut self.c);
-        // The grid needs positions inside the periodic box (see `CellList`).
-        let dom = self.c.domain;
-        wrap_positions(&mut self.c.particles.pos, &dom);
-        // The pair loop's lists when they still hold every neighbour (the check is exact, so
-        // the choice does not depend on threads, nor, decided over the ranks of a split run,
-        // on the ranks); else a grid on the current positions. The lists are not rebuilt
-        // here: the pair loop rebuilds them at its next evaluation.
-        let mut stale = self.c.list.needs_rebuild(&self.c.particles.pos);
-        if let Some(part) = self.c.dist.as_deref_mut() {
-            stale = crate::distributed::any(part.comm.as_ref(), stale, &mut part.scratch);
-        }
+        let stale = self.prepare_neighbours();
         let c = &mut self.c;
-        let around = if stale {
-            c.cells.build(&c.particles.pos);
-            shifting::Around::Cells(&c.cells)
-        } else {
-            shifting::Around::List(&c.list)
-        };
+        let around = shifting::Around::of(stale, &c.cells, &c.list);
         let Some(state) = c.shifting.as_mut() else {
             return;
         };
@@ -546,6 +539,57 @@ impl<const D: usize, K: Kernel, V: Viscosity, I: Integrator, F: DensityDiffusion
         state.apply(&self.kernel, around, &mut c.particles, dt, &mut |normal| {
             if let Some(part) = dist.as_deref_mut() {
                 partition::refresh_vectors(part, normal);
+            }
+        });
+    }
+
+    /// Readies the neighbours of a pass between steps (shifting, the velocity filter):
+    /// refreshes a split run's copies with the owners' state after the integrator, wraps the
+    /// positions into the periodic box (the grid needs them there: `CellList`), and returns
+    /// whether the pair loop's lists are stale for the current positions, in which case the
+    /// cell grid has been built on them. The check is exact, so the choice does not depend on
+    /// threads, nor, decided over the ranks of a split run, on the ranks. The lists are not
+    /// rebuilt here: the pair loop rebuilds them at its next evaluation.
+    fn prepare_neighbours(&mut self) -> bool {
+        partition::refresh_state(&mut self.c);
+        let dom = self.c.domain;
+        wrap_positions(&mut self.c.particles.pos, &dom);
+        let mut stale = self.c.list.needs_rebuild(&self.c.particles.pos);
+        if let Some(part) = self.c.dist.as_deref_mut() {
+            stale = crate::distributed::any(part.comm.as_ref(), stale, &mut part.scratch);
+        }
+        if stale {
+            self.c.cells.build(&self.c.particles.pos);
+        }
+        stale
+    }
+
+    /// The velocity filter's setting, if it is on.
+    pub fn velocity_filter(&self) -> Option<&VelocityFilter> {
+        self.c.velocity_filter.as_ref().map(|f| &f.config)
+    }
+
+    /// One pass of the velocity filter of particle noise at the current state, standing for
+    /// [`VelocityFilter::interval`] steps of `dt` (s) ([`VelocityFilter`]); nothing when the
+    /// filter is off. A step calls it after every `interval`-th step, after shifting and
+    /// before the damping zones; its neighbours are found as
+    /// [`Solver::apply_shifting`] finds them (the pair loop's lists while they hold every
+    /// neighbour, else a grid on the current positions), so the result does not depend on
+    /// the thread count.
+    pub fn apply_velocity_filter(&mut self, dt: f64) {
+        if self.c.velocity_filter.is_none() {
+            return;
+        }
+        let stale = self.prepare_neighbours();
+        let c = &mut self.c;
+        let around = shifting::Around::of(stale, &c.cells, &c.list);
+        let Some(state) = c.velocity_filter.as_mut() else {
+            return;
+        };
+        let dist = &mut c.dist;
+        state.apply(&self.kernel, around, &mut c.particles, dt, &mut |v| {
+            if let Some(part) = dist.as_deref_mut() {
+                partition::refresh_vectors(part, v);
             }
         });
     }

@@ -444,6 +444,9 @@ pub(super) fn resize_buffers<T: Real, const D: usize>(c: &mut Common<T, D>) {
     if c.pressure_gradient == PressureGradient::Corrected {
         fit(&mut c.shepard, n, T::zero());
     }
+    if let Some(f) = c.velocity_filter.as_mut() {
+        f.resize(n);
+    }
     if let Some(sh) = c.shifting.as_mut() {
         sh.resize(n);
     }

@@ -386,11 +386,25 @@ pub(crate) enum Around<'a, T: Real, const D: usize> {
     List(&'a NeighbourList<T, D>),
 }
 
-impl<T: Real, const D: usize> Around<'_, T, D> {
+impl<'a, T: Real, const D: usize> Around<'a, T, D> {
+    /// The grid `cells` (built on the current positions) where the lists are `stale`, else
+    /// the lists.
+    pub(crate) fn of(
+        stale: bool,
+        cells: &'a CellList<T, D>,
+        list: &'a NeighbourList<T, D>,
+    ) -> Self {
+        if stale {
+            Around::Cells(cells)
+        } else {
+            Around::List(list)
+        }
+    }
+
     /// Calls `f(b, r, r^2)` for every particle `b` within `radius_sq` of particle `a`, `r =
     /// x_a - x_b` (with the cell grid: within the grid's radius; `a` itself included there).
     #[inline(always)]
-    fn visit<F: FnMut(usize, [T; D], T)>(
+    pub(crate) fn visit<F: FnMut(usize, [T; D], T)>(
         &self,
         pos: &[Vector<T, D>],
         a: usize,

@@ -9,7 +9,7 @@ use crate::physics::{DensityDiffusion, Viscosity};
 use crate::probe::GaugeRecorder;
 use crate::real::Real;
 use crate::solver::{
-    BoundaryMethod, PressureGradient, RunStats, Shifting, SimulationError, Solver,
+    BoundaryMethod, PressureGradient, RunStats, Shifting, SimulationError, Solver, VelocityFilter,
 };
 use crate::wave::{MotionSeries, PaddleConfig};
 use std::marker::PhantomData;
@@ -38,6 +38,7 @@ pub struct SphFlume<const D: usize, K, V, I, F, T: Real = f64> {
     pressure_gradient: PressureGradient,
     cfl: f64,
     shifting: Option<Shifting>,
+    velocity_filter: Option<VelocityFilter>,
     runs: Vec<RunStats>,
     _types: PhantomData<(K, I, T)>,
 }
@@ -83,6 +84,7 @@ where
             pressure_gradient: PressureGradient::Conservative,
             cfl: crate::integrator::DEFAULT_CFL,
             shifting: None,
+            velocity_filter: None,
             runs: Vec::new(),
             _types: PhantomData,
         })
@@ -110,6 +112,12 @@ where
     /// Particle shifting in every run (`None`: none, the default).
     pub fn shifting(mut self, shifting: Option<Shifting>) -> Self {
         self.shifting = shifting;
+        self
+    }
+
+    /// The velocity filter of particle noise in every run (`None`: none, the default).
+    pub fn velocity_filter(mut self, filter: Option<VelocityFilter>) -> Self {
+        self.velocity_filter = filter;
         self
     }
 
@@ -146,6 +154,10 @@ where
             .cfl(self.cfl);
         let b = match self.shifting {
             Some(sh) => b.shifting(sh),
+            None => b,
+        };
+        let b = match self.velocity_filter {
+            Some(vf) => b.velocity_filter(vf),
             None => b,
         };
         let mut s: Solver<D, K, V, I, F, T> = b.build()?;

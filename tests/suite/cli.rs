@@ -312,6 +312,18 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
             "3",
             &["numerics.shifting_coefficient: not used"],
         ),
+        (
+            "numerics",
+            "velocity_filter",
+            "-1",
+            &["numerics.velocity_filter = -1: must be in (0, 1e6] 1/s"],
+        ),
+        (
+            "numerics",
+            "velocity_filter_interval",
+            "5",
+            &["numerics.velocity_filter_interval: not used"],
+        ),
         ("tank", "depth", "-0.3", &["tank.depth = -0.3"]),
         ("tank", "paddle", "\"wedge\"", &["tank.paddle"]),
         (
@@ -388,6 +400,17 @@ fn each_out_of_range_field_exits_2_naming_field_value_and_range() {
         "-1",
     );
     assert_rejected("shift", &shift, &["numerics.shifting_coefficient = -1"]);
+    let filter = set(
+        &set(&base, "numerics", "velocity_filter", "1.0"),
+        "numerics",
+        "velocity_filter_interval",
+        "0",
+    );
+    assert_rejected(
+        "filter",
+        &filter,
+        &["numerics.velocity_filter_interval = 0: must be an integer in [1, 1000] (steps)"],
+    );
     // Every problem is reported, not only the first.
     let two = set(
         &set(&base, "numerics", "coefh", "-1"),

@@ -36,6 +36,7 @@ mod solver_precision;
 mod solver_pressure_gradient;
 mod solver_shifting;
 mod solver_simd_paths;
+mod solver_velocity_filter;
 mod spectral_analysis;
 mod tank_3d;
 mod tank_awas;

@@ -28,6 +28,7 @@
 //!   particles, a density band not around rho0 and an initial density outside the band give a
 //!   `ConfigError` naming the field.
 
+use crate::common::threads::with_threads;
 use rand::{RngExt, SeedableRng};
 use sphwave::dim::Vector;
 use sphwave::error::ConfigError;
@@ -333,14 +334,6 @@ fn state_by_id<const D: usize>(p: &Particles<f64, D>) -> State {
             )
         })
         .collect()
-}
-
-fn with_threads<R: Send>(n: usize, f: impl FnOnce() -> R + Send) -> R {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 fn dam_break_state(steps: usize) -> State {

@@ -24,6 +24,7 @@
 //!    give bitwise identical states with 1 and 2 rayon threads.
 //! 5. **configuration errors** name the field.
 
+use crate::common::threads::{state_2d, with_threads};
 use rand::{RngExt, SeedableRng};
 use sphwave::dim::Vector;
 use sphwave::error::ConfigError;
@@ -327,29 +328,6 @@ fn shifting_pass_moves_positions_only() {
     assert!(mom1 == mom0);
 }
 
-fn state(p: &Particles<f64, 2>) -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
-    let mut v: Vec<_> = (0..p.len())
-        .map(|i| {
-            (
-                p.id[i],
-                [p.pos[i][0], p.pos[i][1]],
-                [p.vel[i][0], p.vel[i][1]],
-                p.rho[i],
-            )
-        })
-        .collect();
-    v.sort_by_key(|s| s.0);
-    v
-}
-
-fn with_threads<R: Send>(n: usize, f: impl FnOnce() -> R + Send) -> R {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .unwrap()
-        .install(f)
-}
-
 fn box_run() -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
     let (mut p, dom) = jittered_box(24, 0.25 * DP, [0.0, 0.0]);
     let mut rng = rand_pcg::Pcg64::seed_from_u64(9);
@@ -366,7 +344,7 @@ fn box_run() -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
     for _ in 0..80 {
         s.step().unwrap();
     }
-    state(s.particles())
+    state_2d(s.particles())
 }
 
 fn dam_break_run() -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
@@ -388,7 +366,7 @@ fn dam_break_run() -> Vec<(u32, [f64; 2], [f64; 2], f64)> {
         s.step().unwrap();
     }
     assert!(s.shift_displacements().iter().any(|d| d.amax() > 0.0));
-    state(s.particles())
+    state_2d(s.particles())
 }
 
 #[test]

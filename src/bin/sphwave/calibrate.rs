@@ -483,7 +483,8 @@ impl Runner for SphCalibration<'_, '_> {
             .boundary(plan.boundary)
             .pressure_gradient(plan.pressure_gradient)
             .cfl(plan.cfl)
-            .shifting(plan.shifting);
+            .shifting(plan.shifting)
+            .velocity_filter(plan.velocity_filter);
         if self.opts.verbose {
             let done = self.resume.as_ref().map_or(0, |s| s.history.len());
             let runs = match self.mode {

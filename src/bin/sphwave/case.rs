@@ -245,6 +245,12 @@ pub struct NumericsSection {
     /// zero at the surface) or `tangential` (the normal component removed within `h` of the
     /// surface, blended back to the full shift at `2 h`).
     pub shifting_surface: Option<String>,
+    /// Relaxation rate (1/s) of the velocity filter of particle noise (Stolz, Adams &
+    /// Kleiser 2001's deconvolution relaxation; `sphwave::solver::VelocityFilter`); absent:
+    /// no filter.
+    pub velocity_filter: Option<f64>,
+    /// Steps between two passes of the velocity filter (default 10).
+    pub velocity_filter_interval: Option<u64>,
     /// `mdbc` (default: mDBC with the wall velocity, as `TankScene::solver_builder`),
     /// `mdbc_noslip` (Nunziata 2025, Table 4.2), `mdbc_freeslip` or `dbc`.
     pub boundary: String,
@@ -276,6 +282,8 @@ impl Default for NumericsSection {
             shifting: false,
             shifting_coefficient: None,
             shifting_surface: None,
+            velocity_filter: None,
+            velocity_filter_interval: None,
             boundary: "mdbc".into(),
             pressure_gradient: None,
             precision: None,

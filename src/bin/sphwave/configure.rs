@@ -39,8 +39,12 @@ fn configure_shared<const D: usize, T: Real>(
         .cfl(plan.cfl)
         .boundary(plan.boundary)
         .pressure_gradient(plan.pressure_gradient);
-    match plan.shifting {
+    let b = match plan.shifting {
         Some(s) => b.shifting(s),
+        None => b,
+    };
+    match plan.velocity_filter {
+        Some(f) => b.velocity_filter(f),
         None => b,
     }
 }

@@ -36,6 +36,7 @@ const KEYS: &[&str] = &[
     "precision",
     "pressure_gradient",
     "shifting",
+    "velocity_filter",
     "absorber",
 ];
 
@@ -102,6 +103,13 @@ fn set(c: &mut Case, key: &str, val: &str) -> Result<(), String> {
             n.shifting = val
                 .parse::<bool>()
                 .map_err(|_| format!("--vary shifting={val}: must be true or false"))?
+        }
+        // `0` or `none`: no filter.
+        "velocity_filter" => {
+            n.velocity_filter = match val {
+                "none" | "0" => None,
+                _ => Some(num()?),
+            }
         }
         "absorber" => set_absorber(c, val)?,
         "T" | "H" => {

@@ -10,7 +10,9 @@ use sphwave::error::Num;
 use sphwave::kernel::{CubicSpline, QuinticSpline, WendlandC2, WendlandC4};
 use sphwave::physics::HydrostaticReference;
 use sphwave::scene::DamBreak;
-use sphwave::solver::{BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment};
+use sphwave::solver::{
+    BoundaryMethod, PressureGradient, Shifting, Slip, SurfaceTreatment, VelocityFilter,
+};
 use sphwave::tank::{
     Absorber, AwasGain, AwasSettings, Drive, RelaxationGeneration, Sides, WaveTank,
 };
@@ -188,6 +190,8 @@ pub struct Plan {
     pub coefsound: f64,
     /// Particle shifting, if on.
     pub shifting: Option<Shifting>,
+    /// The velocity filter of particle noise, if on.
+    pub velocity_filter: Option<VelocityFilter>,
     /// Calibration, if the case has one.
     pub calibration: Option<CalPlan>,
     /// The TOML path that sets the spacing (`numerics.dp`, or `numerics.particles_per_height`
@@ -684,6 +688,25 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
     } else {
         None
     };
+    p.unused(
+        "numerics.velocity_filter_interval",
+        n.velocity_filter_interval.is_some() && n.velocity_filter.is_none(),
+        "without numerics.velocity_filter",
+    );
+    let filter = n.velocity_filter.map(|r| {
+        VelocityFilter::new(r).and_then(|f| match n.velocity_filter_interval {
+            Some(i) => f.with_interval(i),
+            None => Ok(f),
+        })
+    });
+    let velocity_filter = match filter {
+        Some(Ok(f)) => Some(f),
+        Some(Err(e)) => {
+            p.config(e);
+            None
+        }
+        None => None,
+    };
     let interval = g
         .interval
         .unwrap_or(if regular { period / 40.0 } else { 0.01 });
@@ -776,6 +799,7 @@ pub fn validate(case: &Case, base: &Path, end_time: Option<f64>) -> Result<Plan,
         coefh: n.coefh,
         coefsound: n.coefsound,
         shifting,
+        velocity_filter,
         calibration,
         dp_key: if n.dp.is_none() && n.particles_per_height.is_some() {
             "numerics.particles_per_height"

@@ -5,6 +5,7 @@
 
 pub mod alloc;
 pub mod default_tank_c2;
+pub mod threads;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
