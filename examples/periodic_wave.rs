@@ -108,6 +108,8 @@ use sphwave::wave::LinearWave;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+// The test suite includes this example, as it does others that load this file too.
+#[allow(clippy::duplicate_mod)]
 #[path = "common/args.rs"]
 mod args;
 
@@ -308,8 +310,68 @@ fn last_period_mean(y: &[f64]) -> f64 {
     y[y.len() - n..].iter().sum::<f64>() / n as f64
 }
 
+/// What [`run`] measured: the named figures of the summary, and the forward and backward
+/// amplitudes over the target's (`A+/a`, `A-/a`) at the one-period windows centred at `t/T`.
+pub struct Outcome {
+    /// `(name, value)` in the order printed.
+    pub summary: Vec<(&'static str, f64)>,
+    /// `(t/T, A+/a, A-/a)` for every window.
+    pub windows: Vec<(f64, f64, f64)>,
+}
+
+impl Outcome {
+    /// The summary's value called `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.summary
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = args::Args::from_env();
+    let json = args.has("--json");
+    let threads = args.get("--threads", 0.0)? as usize;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()?;
+    let out = run(&args)?;
+    if json {
+        let body: Vec<String> = out
+            .summary
+            .iter()
+            .map(|(name, v)| {
+                if v.is_finite() {
+                    format!("  \"{name}\": {v}")
+                } else {
+                    format!("  \"{name}\": null")
+                }
+            })
+            .collect();
+        println!("{{\n{}\n}}", body.join(",\n"));
+    } else {
+        for (name, v) in &out.summary {
+            println!("{name:<40} {v:.6}");
+        }
+        println!("# t/T, A+/a, A-/a (one-period windows, every period)");
+        for (t, f, b) in out.windows.iter().step_by(PER_PERIOD) {
+            println!("{t:.3} {f:.5} {b:.5}");
+        }
+    }
+    Ok(())
+}
+
+/// [`run`] with the options given as words (as the test suite runs this example).
+#[allow(dead_code)]
+pub fn run_words(words: &[&str]) -> Result<Outcome, Box<dyn std::error::Error>> {
+    run(&args::Args::from_words(words))
+}
+
+/// Runs the periodic wave with the options of the command line (see the module's
+/// documentation; `--threads` and `--json` are `main`'s) and measures it, on the current
+/// rayon pool.
+pub fn run(args: &args::Args) -> Result<Outcome, Box<dyn std::error::Error>> {
     let arg = |name: &str, default: f64| args.get(name, default);
     let dp_nominal = arg("--dp", 0.02)?;
     let alpha = arg("--alpha", 0.01)?;
@@ -321,8 +383,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let periods = arg("--periods", 10.0)?;
     let nwav = arg("--wavelengths", 1.0)?.round().max(1.0) as usize;
     let n_gauges = arg("--gauges", 48.0)?.round().max(8.0) as usize;
-    let threads = arg("--threads", 0.0)? as usize;
-    let json = args.has("--json");
     let shift_arg = args.value("--shifting")?;
     let surface = match shift_arg {
         None => None,
@@ -338,10 +398,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if periods < FIT_FROM_PERIOD + 2.0 {
         return Err(format!("--periods {periods}: must be >= {}", FIT_FROM_PERIOD + 2.0).into());
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build_global()?;
-
     let wave = LinearWave::from_period(PERIOD, DEPTH, G)?;
     let (k, omega, lambda) = (wave.k(), wave.omega(), wave.wavelength());
     let len = nwav as f64 * lambda;
@@ -537,26 +593,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("steps", steps as f64),
         ("wall_s", wall_s),
     ];
-    if json {
-        let body: Vec<String> = summary
-            .iter()
-            .map(|(name, v)| {
-                if v.is_finite() {
-                    format!("  \"{name}\": {v}")
-                } else {
-                    format!("  \"{name}\": null")
-                }
-            })
-            .collect();
-        println!("{{\n{}\n}}", body.join(",\n"));
-    } else {
-        for (name, v) in &summary {
-            println!("{name:<40} {v:.6}");
-        }
-        println!("# t/T, A+/a, A-/a (one-period windows, every period)");
-        for i in (0..tc.len()).step_by(PER_PERIOD) {
-            println!("{:.3} {:.5} {:.5}", tc[i] / PERIOD, fwd[i] / a, bwd[i] / a);
-        }
-    }
-    Ok(())
+    Ok(Outcome {
+        summary: summary.to_vec(),
+        windows: (0..tc.len())
+            .map(|i| (tc[i] / PERIOD, fwd[i] / a, bwd[i] / a))
+            .collect(),
+    })
 }

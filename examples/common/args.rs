@@ -37,6 +37,11 @@ impl Args {
         Self(std::env::args().skip(1).collect())
     }
 
+    /// Words given directly (as a test runs an example).
+    pub fn from_words(words: &[&str]) -> Self {
+        Self(words.iter().map(|w| w.to_string()).collect())
+    }
+
     /// Whether the switch `name` (e.g. `"--json"`) is given.
     pub fn has(&self, name: &str) -> bool {
         self.0.iter().any(|a| a == name)

@@ -10,6 +10,15 @@
 //! 2. **threads**: that box and a dam break (walls, gravity, Verlet) with the filter on give
 //!    bitwise identical states with 1 and 2 rayon threads.
 //! 3. **off by default**: a solver without it reports none.
+//! 4. **propagation** (slow tier): the periodic wave of `examples/periodic_wave.rs` with the
+//!    default case's set-up (Wendland C4, laminar viscosity), 20 periods, with the filter at
+//!    1 /s every 10 steps and without: the filter takes most of the particle noise out and
+//!    lowers the wave's loss per wavelength (figures at the assertions; docs/wave_decay.md,
+//!    "A filter of the particle noise").
+
+#[path = "../../examples/periodic_wave.rs"]
+#[allow(dead_code)]
+mod periodic_wave;
 
 use crate::common::threads::{state_2d, with_threads};
 use rand::{RngExt, SeedableRng};
@@ -76,9 +85,10 @@ fn the_filter_takes_out_particle_noise() {
         e_off / e0
     );
     // Without the filter the noise turns into sound and stays: measured 0.81 of the start
-    // after 0.18 s. With it (chi t = 8.9) the particle-scale part goes within a few steps and
-    // the longer waves of the random field, which the filter damps less, remain: measured
-    // 0.036 of the start, 0.044 of the unfiltered run's. Accepted: below a tenth of it.
+    // after 0.18 s. With it (chi t = 8.9, ten passes) the particle-scale part goes within a
+    // few passes and the longer waves of the random field, which the filter damps less,
+    // remain: measured 0.034 of the start, 0.042 of the unfiltered run's. Accepted: below a
+    // tenth of it.
     assert!(e_on < 0.1 * e_off, "{e_on} against {e_off}");
 }
 
@@ -128,4 +138,39 @@ fn bitwise_identical_with_one_and_two_threads() {
         );
         assert!(a == b, "{name}: {diff} particles differ");
     }
+}
+
+/// The periodic wave's summary with the given extra options (20 periods, C4, laminar).
+fn propagation(extra: &[&str]) -> periodic_wave::Outcome {
+    let mut words = vec!["--c4", "--laminar", "1e-6", "--periods", "20"];
+    words.extend_from_slice(extra);
+    periodic_wave::run_words(&words).unwrap()
+}
+
+#[test]
+#[ignore = "slow: two 20-period runs of the periodic wave, about 20 s each on 2 cores"]
+fn the_filter_slows_the_wave_s_loss_in_propagation() {
+    let off = propagation(&[]);
+    let on = propagation(&["--filter", "1"]);
+    let get = |o: &periodic_wave::Outcome, n: &str| o.get(n).unwrap();
+    let (d_off, d_on) = (
+        get(&off, "decay_per_wavelength"),
+        get(&on, "decay_per_wavelength"),
+    );
+    let (n_off, n_on) = (
+        get(&off, "noise_ke_end_over_linear"),
+        get(&on, "noise_ke_end_over_linear"),
+    );
+    println!(
+        "periodic wave, 20 periods: decay per wavelength {d_off:.4} without, {d_on:.4} with the \
+         filter; noise energy at the end {n_off:.4} and {n_on:.4} of the linear wave's"
+    );
+    // Measured 0.0561 without and 0.0418 with. The run's own scatter (round-off grown over 20
+    // periods) is not known for this measure; the margin asks for half the measured gain.
+    assert!(d_on < d_off - 0.007, "{d_on} against {d_off}");
+    // Noise energy: measured 0.051 without and 0.0125 with (a factor 4.1); asked: a factor 2.
+    assert!(n_on < 0.5 * n_off, "{n_on} against {n_off}");
+    // The wave is not damped instead: its decay with the filter stays below the unfiltered
+    // one's (above) and within the measured 0.0418 + 0.01.
+    assert!(d_on < 0.052, "{d_on}");
 }
