@@ -173,11 +173,16 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
         self.builds = builds;
     }
 
-    /// The neighbours of particle `a` (never `a` itself), in the stored order.
+    /// The neighbours of particle `a` (never `a` itself), in the stored order; none for a
+    /// particle the list does not hold (before the first build, or `a` beyond its particles).
     #[inline(always)]
     pub fn neighbours(&self, a: usize) -> Neighbours<'_> {
+        let code = match (self.start.get(a), self.start.get(a + 1)) {
+            (Some(&s), Some(&e)) => &self.code[s as usize..e as usize],
+            _ => &[],
+        };
         Neighbours {
-            code: &self.code[self.start[a] as usize..self.start[a + 1] as usize],
+            code,
             pos: 0,
             prev: a as i64,
         }
@@ -399,6 +404,15 @@ impl<T: Real, const D: usize> NeighbourList<T, D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_list_not_yet_built_has_no_neighbours() {
+        let axes = [Axis::Bounded { lo: 0.0, hi: 1.0 }];
+        let list = NeighbourList::<f64, 1>::new(0.1, 0.12, &axes);
+        assert!(list.is_empty());
+        assert_eq!(list.neighbours(0).count(), 0);
+        assert_eq!(list.neighbours(7).count(), 0);
+    }
 
     #[test]
     fn far_indices_take_the_escape_and_decode_exactly() {

@@ -468,14 +468,14 @@ impl<const D: usize> WaveTank<D> {
     pub(super) fn signal_samples(&self) -> Result<(f64, usize), ConfigError> {
         let dt = match &self.drive {
             Drive::Series(_) => return Ok((0.0, 0)),
-            Drive::Components(c) => {
+            Drive::Components(c) | Drive::SecondOrderComponents(c) => {
+                // At second order the sum frequencies reach twice the highest component.
+                let order = match self.drive {
+                    Drive::SecondOrderComponents(_) => 2.0,
+                    _ => 1.0,
+                };
                 let f_max = c.iter().fold(1.0 / self.period, |m, c| m.max(c.frequency));
-                1.0 / (f_max * SIGNAL_SAMPLES_PER_PERIOD)
-            }
-            // The sum frequencies reach twice the highest component.
-            Drive::SecondOrderComponents(c) => {
-                let f_max = c.iter().fold(1.0 / self.period, |m, c| m.max(c.frequency));
-                1.0 / (2.0 * f_max * SIGNAL_SAMPLES_PER_PERIOD)
+                1.0 / (order * f_max * SIGNAL_SAMPLES_PER_PERIOD)
             }
             Drive::Regular(_) => self.period / SIGNAL_SAMPLES_PER_PERIOD,
         };
